@@ -1,0 +1,1 @@
+"""OpenMDAO components: the boundary between the physics packages and OpenMDAO."""

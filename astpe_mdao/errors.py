@@ -1,0 +1,37 @@
+"""Exceptions shared by every layer.
+
+Physical failures at a design point are subclasses of OpenMDAO's ``AnalysisError`` so that drivers
+can penalise the point and go on (DESIGN.md section 5). Only the exception base class is taken
+from OpenMDAO (``openmdao.core.analysis_error`` has no dependency on the rest of the framework):
+the physics packages import this module, never OpenMDAO itself.
+"""
+
+from openmdao.core.analysis_error import AnalysisError
+
+
+class AstpeAnalysisError(AnalysisError):
+    """A physical failure at one design point; ``reason`` is a one-line explanation."""
+
+    def __init__(self, reason):
+        super().__init__(reason)
+        self.reason = reason
+
+
+class ShockDetachedError(AstpeAnalysisError):
+    """The flow deflection exceeds the detachment angle of a wedge or cone."""
+
+
+class InletUnstartError(AstpeAnalysisError):
+    """The inlet cannot swallow its shock system (subsonic flow inside, or a detached ramp)."""
+
+
+class ConvergenceError(AstpeAnalysisError):
+    """An iterative physical solve (shock angle, Taylor-Maccoll shooting, ...) did not converge."""
+
+
+class GeometryError(AstpeAnalysisError):
+    """A geometry built from design variables self-intersects or has negative thickness."""
+
+
+class AtmosphereRangeError(AstpeAnalysisError):
+    """The altitude lies outside the range the atmosphere model covers."""
