@@ -1,0 +1,402 @@
+"""Planar multi-ramp scramjet inlet: shock-on-lip geometry, off-design spillage, cowl-plane state.
+
+The inlet is the external-compression system of the two-dimensional keel-line flowpath of
+AIAA 2010-1122 section II.A ("the inlet system also utilizes a number of planar compression ramps
+which satisfy an on-design shock-on-lip constraint"). It is a chain of planar oblique shocks, one
+per ramp corner, and a cowl lip that turns the captured flow back parallel to the isolator.
+
+Frame (two-dimensional, per unit span): x along the body axis, downstream; y normal to the first
+ramp's leading-edge line, positive from the ramp surface into the flow. The first ramp's leading
+edge is the origin; ramp ``i`` turns the flow by ``ramp_angles[i]`` towards +y. The cowl lip sits
+at ``(x_lip, y_lip)`` and its inner surface is parallel to the body axis, so it turns the flow by
+the total ramp turning. An inlet on the lower surface is the mirror image (y -> -y); angle of
+attack ``alpha`` (nose up) then tilts the freestream towards the ramps, so the freestream
+direction in this frame is ``-alpha`` and the first ramp deflects the flow by ``theta_1 + alpha``.
+
+Design (shock-on-lip, Heiser and Pratt, *Hypersonic Airbreathing Propulsion*, AIAA 1994, section
+5.2): at the design Mach number and ``alpha = 0`` every ramp shock passes through the lip. Given
+the lip height (the capture height ``h_c``) this fixes the lip and every ramp corner, and the cowl
+shock from the lip fixes the shoulder where the ramp turns parallel to the body axis.
+
+Off design, the captured mass flow is the flux through the *cowl plane*, the straight segment
+from the lip normal to the last ramp surface. Each ramp shock is a straight line; between two
+shocks the flow is uniform, so the flux through each piece of the segment is exact. Above the
+design Mach number the shocks fall inside the cowl (full capture); below it they stand ahead of
+the lip and the flow between the last captured streamline and the lip spills. Shock-shock
+intersections are not resolved: where two ramp shocks cross inside the captured flow the model
+raises :class:`ShockInteractionError` instead of returning a number.
+
+The cowl-plane state is the one-dimensional *stream-thrust average* of the captured flow (mass,
+momentum normal to the cowl plane and total enthalpy conserved; Heiser and Pratt section 5.2 and
+Riggins, Journal of Propulsion and Power 13(3), 1997), taken along the direction of the last ramp
+surface, so that on design it equals the uniform state behind the last ramp shock exactly. The
+kinetic-energy efficiency follows from its total-pressure recovery (Heiser and Pratt, the
+relation between eta_KE and pi_c for a calorically perfect gas, section 5.2.2).
+
+Every function is complex-step safe (DESIGN.md section 4).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from astpe_mdao.csmath import cs_max, cs_min
+from astpe_mdao.errors import (
+    AstpeAnalysisError,
+    GeometryError,
+    InletUnstartError,
+    ShockDetachedError,
+)
+from astpe_mdao.gasdynamics import area_ratio, isentropic, normal_shock, oblique_shock
+
+#: Specific gas constant of air, J/(kg K): R* = 8314.32 J/(kmol K) over M0 = 28.9644 kg/kmol,
+#: US Standard Atmosphere 1976 (NASA-TM-X-74335), the value the atmosphere model uses.
+R_AIR = 287.05287
+
+
+class ShockInteractionError(AstpeAnalysisError):
+    """Two ramp shocks intersect inside the captured flow, which this model does not resolve."""
+
+
+@dataclass
+class InletGeometry:
+    """Design-point geometry of a planar multi-ramp inlet (lengths in m, angles in rad).
+
+    Attributes
+    ----------
+    corner_x, corner_y : ndarray, shape (n_ramps,)
+        Start of each ramp; ``[0]`` is the leading edge at the origin.
+    x_lip, y_lip : scalar
+        Cowl-lip position.
+    x_shoulder, y_shoulder : scalar
+        Where the cowl shock meets the last ramp and the wall turns parallel to the body axis.
+    throat_height : scalar
+        Isolator entrance height, ``y_lip - y_shoulder``.
+    ramp_lengths : ndarray, shape (n_ramps,)
+        Surface length of each ramp (the last one ends at the shoulder).
+    """
+
+    corner_x: np.ndarray
+    corner_y: np.ndarray
+    x_lip: complex
+    y_lip: complex
+    x_shoulder: complex
+    y_shoulder: complex
+    throat_height: complex
+    ramp_lengths: np.ndarray
+
+
+@dataclass
+class InletFlow:
+    """Off-design flow through a multi-ramp inlet.
+
+    Attributes
+    ----------
+    mass_capture : scalar
+        Captured mass flow over ``rho_inf V_inf h_c`` (A0/Ac; 1 on design, < 1 with spillage).
+    mdot : scalar
+        Captured mass flow per unit span, kg/(s m).
+    mach, p, T, p0_recovery : scalar
+        Stream-thrust-averaged cowl-plane state; ``p0_recovery`` is p0_cowl / p0_inf.
+    ke_efficiency : scalar
+        Kinetic-energy efficiency of the compression.
+    mach_throat, p_throat, T_throat : scalar
+        State behind the cowl shock, at the isolator entrance.
+    p0_recovery_throat, ke_efficiency_throat : scalar
+        Total-pressure recovery and kinetic-energy efficiency there (the whole inlet).
+    internal_contraction : scalar
+        Cowl-plane height over isolator-entrance height (NaN-free; needs ``throat_height``).
+    kantrowitz_margin : scalar
+        ``CR_K / internal_contraction - 1``: >= 0 when the internal contraction self-starts.
+    ramp_mach, ramp_p_ratio : ndarray, shape (n_ramps,)
+        Mach number and static-pressure ratio (over freestream) behind each ramp shock.
+    """
+
+    mass_capture: complex
+    mdot: complex
+    mach: complex
+    p: complex
+    T: complex
+    p0_recovery: complex
+    ke_efficiency: complex
+    mach_throat: complex
+    p_throat: complex
+    T_throat: complex
+    p0_recovery_throat: complex
+    ke_efficiency_throat: complex
+    internal_contraction: complex
+    kantrowitz_margin: complex
+    ramp_mach: np.ndarray
+    ramp_p_ratio: np.ndarray
+
+
+def _ramp_shocks(mach, alpha, ramp_angles, gamma, where):
+    """March the oblique-shock chain; returns lists of shock results and flow directions."""
+    shocks, direction = [], [-alpha]
+    m = mach
+    for i, theta in enumerate(ramp_angles):
+        deflection = theta + alpha if i == 0 else theta
+        try:
+            s = oblique_shock(m, deflection, gamma=gamma)
+        except ShockDetachedError as err:
+            raise InletUnstartError(f"{where}: ramp {i + 1} shock detached ({err})") from err
+        except ValueError as err:
+            raise InletUnstartError(
+                f"{where}: ramp {i + 1} cannot compress the flow ({err})"
+            ) from err
+        if np.real(s.mach2) <= 1.0:
+            raise InletUnstartError(
+                f"{where}: subsonic flow behind ramp {i + 1} (M = {np.real(s.mach2):.3f})"
+            )
+        shocks.append(s)
+        direction.append(direction[-1] + deflection)
+        m = s.mach2
+    return shocks, direction
+
+
+def _line_intersection(p, u, q, v):
+    """Parameters (t, s) with p + t u = q + s v for 2-D points p, q and directions u, v."""
+    det = u[0] * (-v[1]) - u[1] * (-v[0])
+    dx, dy = q[0] - p[0], q[1] - p[1]
+    t = (dx * (-v[1]) - dy * (-v[0])) / det
+    s = (u[0] * dy - u[1] * dx) / det
+    return t, s
+
+
+def inlet_geometry(design_mach, ramp_angles, capture_height, gamma=1.4):
+    """Shock-on-lip geometry of a planar multi-ramp inlet at the design Mach number, alpha = 0.
+
+    Parameters
+    ----------
+    design_mach : scalar
+        Freestream Mach number at which every ramp shock meets the cowl lip.
+    ramp_angles : array_like, shape (n_ramps,)
+        Flow turning of each ramp, rad (each > 0).
+    capture_height : scalar
+        Lip height above the leading edge, m; the captured streamtube height on design.
+    gamma : scalar
+        Ratio of specific heats.
+
+    Returns
+    -------
+    InletGeometry
+
+    Raises
+    ------
+    InletUnstartError
+        A ramp or cowl shock detaches at the design point, or the flow is subsonic behind it.
+    astpe_mdao.errors.GeometryError
+        The ramps would not fit (a corner upstream of the previous one or behind the lip).
+    """
+    ramp_angles = list(ramp_angles)
+    shocks, direction = _ramp_shocks(design_mach, 0.0, ramp_angles, gamma, "inlet design point")
+    # First shock from the origin through the lip at absolute angle beta_1.
+    beta1 = shocks[0].beta
+    x_lip = capture_height / np.tan(beta1)
+    y_lip = capture_height
+    lip = (x_lip, y_lip)
+    cx, cy = [0.0 * x_lip], [0.0 * x_lip]
+    lengths = []
+    for i in range(1, len(ramp_angles)):
+        # Corner i lies on ramp i's surface (direction direction[i]) and on the line through the
+        # lip at the absolute angle of shock i+1.
+        u = (np.cos(direction[i]), np.sin(direction[i]))
+        phi = direction[i] + shocks[i].beta
+        v = (np.cos(phi), np.sin(phi))
+        t, _ = _line_intersection((cx[-1], cy[-1]), u, lip, v)
+        if np.real(t) <= 0.0:
+            raise GeometryError(
+                f"inlet design: ramp {i} has non-positive length ({np.real(t):.4g} m); "
+                "the ramp angles cannot all put their shocks on the lip"
+            )
+        lengths.append(t)
+        cx.append(cx[-1] + t * u[0])
+        cy.append(cy[-1] + t * u[1])
+        if np.real(cx[-1]) >= np.real(x_lip):
+            raise GeometryError(
+                f"inlet design: ramp corner {i} at x = {np.real(cx[-1]):.4g} m lies behind the lip "
+                f"(x_lip = {np.real(x_lip):.4g} m)"
+            )
+    # Cowl shock: the lip turns the flow by the total ramp turning back to the body axis.
+    last = shocks[-1]
+    turn = direction[-1]
+    try:
+        cowl = oblique_shock(last.mach2, turn, gamma=gamma)
+    except ShockDetachedError as err:
+        raise InletUnstartError(f"inlet design point: cowl shock detached ({err})") from err
+    if np.real(cowl.mach2) <= 1.0:
+        raise InletUnstartError(
+            "inlet design point: subsonic flow behind the cowl shock "
+            f"(M = {np.real(cowl.mach2):.3f})"
+        )
+    phi_c = turn - cowl.beta
+    u = (np.cos(turn), np.sin(turn))
+    v = (np.cos(phi_c), np.sin(phi_c))
+    t, _ = _line_intersection((cx[-1], cy[-1]), u, lip, v)
+    lengths.append(t)
+    xs, ys = cx[-1] + t * u[0], cy[-1] + t * u[1]
+    return InletGeometry(
+        corner_x=np.array(cx),
+        corner_y=np.array(cy),
+        x_lip=x_lip,
+        y_lip=y_lip,
+        x_shoulder=xs,
+        y_shoulder=ys,
+        throat_height=y_lip - ys,
+        ramp_lengths=np.array(lengths),
+    )
+
+
+def inlet_flow(mach, alpha, p_inf, T_inf, ramp_angles, geometry, gamma=1.4, R=R_AIR):
+    """Off-design flow through the inlet: spillage, cowl-plane and throat states.
+
+    Parameters
+    ----------
+    mach, alpha : scalar
+        Freestream Mach number and angle of attack (rad, nose up towards the ramps).
+    p_inf, T_inf : scalar
+        Freestream static pressure (Pa) and temperature (K).
+    ramp_angles : array_like, shape (n_ramps,)
+        Flow turning of each ramp, rad.
+    geometry : InletGeometry
+        From :func:`inlet_geometry` (corners, lip and throat height are used).
+    gamma, R : scalar
+        Ratio of specific heats and gas constant, J/(kg K).
+
+    Returns
+    -------
+    InletFlow
+
+    Raises
+    ------
+    InletUnstartError
+        A ramp shock or the cowl shock detaches, or the flow turns subsonic.
+    ShockInteractionError
+        Two ramp shocks cross inside the captured flow.
+    """
+    ramp_angles = list(ramp_angles)
+    n = len(ramp_angles)
+    where = f"inlet at M = {np.real(mach):.3f}, alpha = {np.degrees(np.real(alpha)):.2f} deg"
+    shocks, direction = _ramp_shocks(mach, alpha, ramp_angles, gamma, where)
+
+    # Region states: 0 freestream, i behind ramp shock i (ratios to freestream).
+    m_reg = [mach] + [s.mach2 for s in shocks]
+    p_reg, t_reg, p0_reg = [1.0 + 0 * mach], [1.0 + 0 * mach], [1.0 + 0 * mach]
+    for s in shocks:
+        p_reg.append(p_reg[-1] * s.p_ratio)
+        t_reg.append(t_reg[-1] * s.T_ratio)
+        p0_reg.append(p0_reg[-1] * s.p0_ratio)
+
+    # Cowl plane: from the lip along d, normal to the last ramp surface, to the wall.
+    phi_n = direction[-1]
+    d = (np.sin(phi_n), -np.cos(phi_n))
+    lip = (geometry.x_lip, geometry.y_lip)
+    cxn, cyn = geometry.corner_x[-1], geometry.corner_y[-1]
+    s_wall = (cxn - lip[0]) * d[0] + (cyn - lip[1]) * d[1]
+    # Where each ramp shock line crosses the cowl-plane line (s from the lip).
+    s_cross = []
+    for i in range(n):
+        phi = direction[i] + shocks[i].beta
+        v = (np.cos(phi), np.sin(phi))
+        s_i, _ = _line_intersection(lip, d, (geometry.corner_x[i], geometry.corner_y[i]), v)
+        s_cross.append(s_i)
+    tol = 1e-9 * np.real(s_wall)  # round-off of the shock-on-lip point on design
+    zero = 0.0 * s_wall
+    # Fluxes through the cowl plane, nondimensionalised by freestream p, rho and a:
+    # region k has V/a_inf = M_k sqrt(T_k), rho/rho_inf = p_k/T_k, p/(rho_inf a_inf^2) = p_k/gamma.
+    if np.real(s_cross[0]) >= -tol:
+        # Every ramp shock passes at or inside the lip: the lip streamline is a straight
+        # freestream streamline, all the streamtube in front of the lip is captured, and shocks
+        # may coalesce inside the captured flow. Mass, normal momentum and energy through the
+        # cowl plane then follow exactly from a control volume bounded by the captured
+        # streamtube, the ramps (pressure behind each ramp shock; the weak waves reflected where
+        # same-family shocks merge are neglected, Anderson, Modern Compressible Flow, 3rd ed.,
+        # section 4.15) and the cowl plane. Gauge pressures remove the closed-contour p_inf term.
+        h0 = geometry.y_lip * np.cos(alpha) + geometry.x_lip * np.sin(alpha)
+        mdot = mach * h0
+        mom = mach**2 * h0 * np.cos(direction[0] - phi_n) + s_wall / gamma
+        for i in range(n - 1):
+            length = np.sqrt(
+                (geometry.corner_x[i + 1] - geometry.corner_x[i]) ** 2
+                + (geometry.corner_y[i + 1] - geometry.corner_y[i]) ** 2
+            )
+            mom = mom - (p_reg[i + 1] - 1.0) / gamma * length * np.sin(direction[i + 1] - phi_n)
+    else:
+        # Shocks stand ahead of the lip (spillage): integrate the uniform regions along the
+        # cowl plane; region 0 is freestream, region i lies behind ramp shock i.
+        for i in range(n - 1):
+            if np.real(s_cross[i + 1]) < np.real(s_cross[i]) - tol and np.real(s_cross[i]) > tol:
+                raise ShockInteractionError(
+                    f"{where}: ramp shocks {i + 1} and {i + 2} intersect inside the spilled "
+                    "captured flow; shock-shock interaction ahead of the lip is not modelled"
+                )
+        bounds = [zero] + [cs_min(cs_max(s, zero), s_wall) for s in s_cross] + [s_wall]
+        lengths = [cs_max(bounds[k + 1] - bounds[k], zero) for k in range(n + 1)]
+        mdot = zero
+        mom = zero
+        for k in range(n + 1):
+            rho_k = p_reg[k] / t_reg[k]
+            vn = m_reg[k] * np.sqrt(t_reg[k]) * np.cos(direction[k] - phi_n)
+            mdot = mdot + rho_k * vn * lengths[k]
+            mom = mom + (p_reg[k] / gamma + rho_k * vn**2) * lengths[k]
+    h = s_wall
+    # Total enthalpy over a_inf^2 (adiabatic shocks: the same in every region).
+    ht = 1.0 / (gamma - 1.0) + 0.5 * mach**2
+    f = mom / mdot
+    a2 = (gamma + 1.0) / (2.0 * gamma)
+    c2 = (gamma - 1.0) / gamma * ht
+    disc = f**2 - 4.0 * a2 * c2
+    if np.real(disc) < 0.0:
+        raise InletUnstartError(f"{where}: no supersonic one-dimensional cowl-plane state")
+    u = (f + np.sqrt(disc)) / (2.0 * a2)  # supersonic root of the stream-thrust quadratic
+    t_c = (ht - 0.5 * u**2) * (gamma - 1.0)  # T/T_inf, since a^2 = (gamma-1) c_p T
+    m_c = u / np.sqrt(t_c)
+    rho_c = mdot / (h * u)
+    p_c = rho_c * t_c
+    p0_c = p_c * isentropic(m_c, gamma).p0_p
+    p0_rec = p0_c / isentropic(mach, gamma).p0_p
+    if np.real(m_c) <= 1.0:
+        raise InletUnstartError(f"{where}: subsonic cowl-plane flow (M = {np.real(m_c):.3f})")
+
+    def ke_efficiency(recovery):
+        # eta_KE = 1 - 2/((g-1) M0^2) (pi^(-(g-1)/g) - 1): adiabatic flow expanded back to p_inf,
+        # Heiser and Pratt (1994) section 5.2.2, calorically perfect gas.
+        return 1.0 - 2.0 / ((gamma - 1.0) * mach**2) * (recovery ** (-(gamma - 1.0) / gamma) - 1.0)
+
+    # Isolator entrance: the cowl turns the averaged flow parallel to the body axis.
+    try:
+        cowl = oblique_shock(m_c, phi_n, gamma=gamma)
+    except ShockDetachedError as err:
+        raise InletUnstartError(f"{where}: cowl shock detached ({err})") from err
+    if np.real(cowl.mach2) <= 1.0:
+        raise InletUnstartError(
+            f"{where}: subsonic flow behind the cowl shock (M = {np.real(cowl.mach2):.3f})"
+        )
+
+    rho_inf = p_inf / (R * T_inf)
+    a_inf = np.sqrt(gamma * R * T_inf)
+    # Kantrowitz self-starting limit (Kantrowitz and Donaldson, NACA WR L-713, 1945; Van Wie in
+    # Curran and Murthy, Scramjet Propulsion, AIAA 2000, ch. 7): with a normal shock standing at
+    # the cowl plane, the subsonic flow behind it must pass the throat, so the largest internal
+    # contraction that starts is A/A* at the Mach number behind that normal shock.
+    internal_cr = s_wall / geometry.throat_height
+    cr_kantrowitz = area_ratio(normal_shock(m_c, gamma).mach2, gamma)
+
+    return InletFlow(
+        mass_capture=mdot / (mach * geometry.y_lip),
+        mdot=mdot * rho_inf * a_inf,
+        mach=m_c,
+        p=p_c * p_inf,
+        T=t_c * T_inf,
+        p0_recovery=p0_rec,
+        ke_efficiency=ke_efficiency(p0_rec),
+        mach_throat=cowl.mach2,
+        p_throat=p_c * cowl.p_ratio * p_inf,
+        T_throat=t_c * cowl.T_ratio * T_inf,
+        p0_recovery_throat=p0_rec * cowl.p0_ratio,
+        ke_efficiency_throat=ke_efficiency(p0_rec * cowl.p0_ratio),
+        internal_contraction=internal_cr,
+        kantrowitz_margin=cr_kantrowitz / internal_cr - 1.0,
+        ramp_mach=np.array(m_reg[1:]),
+        ramp_p_ratio=np.array(p_reg[1:]),
+    )
