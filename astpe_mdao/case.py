@@ -1,0 +1,621 @@
+"""Case files: TOML -> validated, SI-valued objects (DESIGN.md section 2 and 5).
+
+A case file describes a vehicle, a flight condition and a study. Every value is checked before any
+computation starts; a bad file raises :class:`CaseError`, whose one-line message names the file,
+the key path (``vehicle.inlet.ramp_angles[1]``), the bad value and what is allowed. Unknown keys
+are errors with a did-you-mean suggestion.
+
+Numbers are SI (angles in rad). A string ``"<number> <unit>"`` such as ``"27 km"`` or ``"5 deg"``
+is converted with OpenMDAO's unit system (``openmdao.utils.units``). The format, with every key,
+default and unit, is documented in ``docs/case-files.md``; :func:`schema_markdown` generates the
+key tables there from the schema below, so the two cannot drift apart.
+"""
+
+import datetime as _dt
+import difflib
+import math
+import re
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import SimpleNamespace
+from typing import Any
+
+from openmdao.utils.units import convert_units, is_compatible, valid_units
+
+STUDIES = ("inlet",)
+DRIVERS = ("none", "doe", "optimize")
+OPTIMIZERS = ("SLSQP", "COBYLA", "trust-constr")
+_REQUIRED = object()
+
+
+class CaseError(Exception):
+    """A case file is invalid. ``str(err)`` is one line naming file, key, value and what is allowed.
+
+    Attributes
+    ----------
+    path : str
+        The case file.
+    key : str
+        Dotted key path with list indices, e.g. ``vehicle.inlet.ramp_angles[1]`` ('' for the file).
+    value : object
+        The offending value (``None`` when the key is missing).
+    allowed : str
+        What would have been accepted.
+    """
+
+    def __init__(self, path, key, value, allowed):
+        self.path, self.key, self.value, self.allowed = str(path), key, value, allowed
+        shown = "" if value is None else f" = {_show(value)}"
+        where = f"{self.path}: {key}{shown}: " if key else f"{self.path}: "
+        super().__init__(f"{where}{allowed}")
+
+
+def _show(value):
+    text = repr(value) if not isinstance(value, str) else '"' + value + '"'
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+@dataclass(frozen=True)
+class Field:
+    """One case-file key: its type, default, SI units, bounds and documentation.
+
+    ``kind`` is ``quantity`` (number or "<number> <unit>", stored in ``units``), ``float``, ``int``,
+    ``str``, ``bool`` or ``datetime`` (a TOML datetime or ISO 8601 string, UT). ``array`` makes it
+    a non-empty list of that kind with ``min_len``..``max_len`` items.
+    """
+
+    kind: str
+    doc: str
+    default: Any = _REQUIRED
+    units: str | None = None
+    lo: float | None = None
+    hi: float | None = None
+    lo_open: bool = False
+    hi_open: bool = False
+    choices: tuple | None = None
+    array: bool = False
+    min_len: int = 1
+    max_len: int = 16
+    shown_units: str | None = None  # units in which bounds are quoted in messages and docs
+
+    def describe_bounds(self):
+        """Human-readable 'allowed' text for this field."""
+        if self.choices:
+            return "one of " + ", ".join(repr(c) for c in self.choices)
+        u = self.shown_units or self.units or ""
+        parts = []
+        if self.lo is not None:
+            parts.append(f"{'>' if self.lo_open else '>='} {_fmt(self.lo, self.units, u)}")
+        if self.hi is not None:
+            parts.append(f"{'<' if self.hi_open else '<='} {_fmt(self.hi, self.units, u)}")
+        what = {
+            "quantity": f"a number in {self.units} or a string '<number> <unit>'"
+            if self.units not in (None, "")
+            else "a number",
+            "float": "a number",
+            "int": "an integer",
+            "str": "a string",
+            "bool": "true or false",
+            "datetime": "an ISO 8601 date-time (UT)",
+        }[self.kind]
+        if self.array:
+            what = f"a list of {self.min_len} to {self.max_len} items, each {what}"
+        return what + (" " + " and ".join(parts) if parts else "")
+
+
+def _fmt(v, units, shown):
+    if units and shown and shown != units:
+        v = convert_units(v, units, shown)
+    return f"{v:g}{(' ' + shown) if shown else ''}"
+
+
+def _q(doc, units, default=_REQUIRED, lo=None, hi=None, shown=None, **kw):
+    return Field("quantity", doc, default, units, lo, hi, shown_units=shown, **kw)
+
+
+DEG = math.pi / 180.0
+
+#: The schema: section -> key -> Field (or nested section). Defaults are documented values.
+SCHEMA = {
+    "case": {
+        "name": Field("str", "Case name; the default output folder is out/<name>/.", ""),
+        "study": Field("str", "What the case computes.", _REQUIRED, choices=STUDIES),
+        "description": Field("str", "Free text, copied into the summary.", ""),
+    },
+    "flight": {
+        "mach": _q("Freestream Mach number.", "", _REQUIRED, 1.0, 30.0, lo_open=True),
+        "altitude": _q("Geometric altitude.", "m", _REQUIRED, -5000.0, 1.0e6, shown="km"),
+        "alpha": _q("Angle of attack (nose up).", "rad", 0.0, -30 * DEG, 30 * DEG, shown="deg"),
+    },
+    "atmosphere": {
+        "f107": Field(
+            "float", "Daily F10.7 solar flux (previous day), sfu.", 150.0, lo=0.0, hi=400.0
+        ),
+        "f107a": Field("float", "81-day mean F10.7, sfu.", 150.0, lo=0.0, hi=400.0),
+        "ap": Field("float", "Daily geomagnetic Ap index.", 4.0, lo=0.0, hi=400.0),
+        "date": Field(
+            "datetime", "Epoch of the flight (UT) for NRLMSISE-00.", "2000-03-20T12:00:00"
+        ),
+        "latitude": _q("Geodetic latitude.", "rad", 45 * DEG, -90 * DEG, 90 * DEG, shown="deg"),
+        "longitude": _q(
+            "Longitude (east positive).", "rad", 0.0, -180 * DEG, 360 * DEG, shown="deg"
+        ),
+    },
+    "vehicle": {
+        "inlet": {
+            "design_mach": _q(
+                "Mach number of the shock-on-lip design point.", "", _REQUIRED, 1.5, 25.0
+            ),
+            "ramp_angles": _q(
+                "Flow turning of each compression ramp.",
+                "rad",
+                _REQUIRED,
+                0.0,
+                30 * DEG,
+                shown="deg",
+                lo_open=True,
+                array=True,
+                max_len=6,
+            ),
+            "capture_height": _q(
+                "Lip height above the first ramp's leading edge.",
+                "m",
+                _REQUIRED,
+                0.0,
+                50.0,
+                lo_open=True,
+            ),
+            "width": _q("Inlet span (the capture width).", "m", 1.0, 0.0, 50.0, lo_open=True),
+            "gamma": Field(
+                "float", "Ratio of specific heats of the air.", 1.4, lo=1.0, hi=1.67, lo_open=True
+            ),
+        },
+    },
+    "driver": {
+        "type": Field(
+            "str",
+            "'none': one analysis; 'doe': a design of experiments over "
+            "[driver.factors]; 'optimize': SciPy optimisation.",
+            "none",
+            choices=DRIVERS,
+        ),
+        "optimizer": Field(
+            "str", "SciPy method for type = 'optimize'.", "SLSQP", choices=OPTIMIZERS
+        ),
+        "maxiter": Field("int", "Iteration limit for type = 'optimize'.", 100, lo=1, hi=100000),
+        "tol": Field(
+            "float",
+            "Convergence tolerance for type = 'optimize'.",
+            1e-8,
+            lo=0.0,
+            hi=1.0,
+            lo_open=True,
+        ),
+        "objective": Field("str", "Output to optimise (see 'outputs' below).", ""),
+        "maximize": Field("bool", "Maximise the objective instead of minimising it.", False),
+    },
+    "output": {
+        "dir": Field("str", "Output folder; overrides out/<name>/ (the --out option wins).", ""),
+        "plots": Field("bool", "Write DIR/plots/*.png.", True),
+    },
+}
+
+#: Tables of arrays and arrays of tables under [driver], validated by hand below.
+DRIVER_TABLES = {
+    "factors": "table: variable = list of values (DOE levels, full factorial)",
+    "design_vars": "array of tables {name, lower, upper}",
+    "constraints": "array of tables {name, lower and/or upper, or equals}",
+}
+
+#: Model inputs a study may vary (DOE factors, design variables): name -> (case key, Field).
+INPUTS = {
+    "inlet": {
+        "mach": ("flight.mach", SCHEMA["flight"]["mach"]),
+        "altitude": ("flight.altitude", SCHEMA["flight"]["altitude"]),
+        "alpha": ("flight.alpha", SCHEMA["flight"]["alpha"]),
+        "design_mach": ("vehicle.inlet.design_mach", SCHEMA["vehicle"]["inlet"]["design_mach"]),
+        "ramp_angles": ("vehicle.inlet.ramp_angles", SCHEMA["vehicle"]["inlet"]["ramp_angles"]),
+        "capture_height": (
+            "vehicle.inlet.capture_height",
+            SCHEMA["vehicle"]["inlet"]["capture_height"],
+        ),
+    },
+}
+
+#: Outputs a study may use as objective or constraint: name -> SI units (and docs).
+OUTPUTS = {
+    "inlet": {
+        "mass_capture": ("", "captured mass flow over rho V A_capture"),
+        "mdot_capture": ("kg/s", "captured mass flow"),
+        "M_cowl": ("", "cowl-plane Mach number"),
+        "p_cowl": ("Pa", "cowl-plane static pressure"),
+        "T_cowl": ("K", "cowl-plane static temperature"),
+        "p0_recovery": ("", "cowl-plane total-pressure recovery"),
+        "ke_efficiency": ("", "kinetic-energy efficiency"),
+        "M_throat": ("", "isolator-entrance Mach number"),
+        "p_throat": ("Pa", "isolator-entrance static pressure"),
+        "T_throat": ("K", "isolator-entrance static temperature"),
+        "p0_recovery_throat": ("", "isolator-entrance total-pressure recovery"),
+        "ke_efficiency_throat": ("", "isolator-entrance kinetic-energy efficiency"),
+        "throat_height": ("m", "isolator-entrance height"),
+        "internal_contraction": ("", "cowl-plane over isolator-entrance height"),
+        "kantrowitz_margin": ("", "Kantrowitz limit over internal contraction, minus 1"),
+    },
+}
+
+_UNIT_RE = re.compile(
+    r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([A-Za-z_][\w*/^().\- ]*)?$"
+)
+
+
+class _Loader:
+    def __init__(self, path):
+        self.path = path
+
+    def err(self, key, value, allowed):
+        return CaseError(self.path, key, value, allowed)
+
+    def number(self, key, raw, f):
+        if isinstance(raw, bool) or not isinstance(raw, int | float | str):
+            raise self.err(key, raw, f.describe_bounds())
+        if isinstance(raw, str):
+            if f.kind != "quantity":
+                raise self.err(key, raw, f.describe_bounds())
+            value = self.quantity(key, raw, f)
+        else:
+            try:
+                value = float(raw)
+            except OverflowError:
+                raise self.err(key, raw, f.describe_bounds()) from None
+        if not math.isfinite(value):
+            raise self.err(key, raw, "must be finite: " + f.describe_bounds())
+        if f.kind == "int":
+            if isinstance(raw, float) and not raw.is_integer():
+                raise self.err(key, raw, f.describe_bounds())
+            value = int(value)
+        lo_bad = f.lo is not None and (value <= f.lo if f.lo_open else value < f.lo)
+        hi_bad = f.hi is not None and (value >= f.hi if f.hi_open else value > f.hi)
+        if lo_bad or hi_bad:
+            raise self.err(key, raw, "must be " + f.describe_bounds())
+        return value
+
+    def quantity(self, key, raw, f):
+        m = _UNIT_RE.match(raw)
+        if not m or len(raw) > 80 or re.search(r"\*\*\s*[-+]?\d{3,}", raw):
+            raise self.err(key, raw, f.describe_bounds())
+        value = float(m.group(1))
+        unit = (m.group(2) or "").strip()
+        if not unit:
+            return value
+        si = f.units or ""
+        try:
+            ok = valid_units(unit) and (is_compatible(unit, si) if si else False)
+            if ok:
+                value = convert_units(value, unit, si)
+        except Exception:  # openmdao's unit parser raises several types for malformed units
+            ok = False
+        if not ok:
+            what = f"a unit compatible with {si}" if si else "no unit (dimensionless)"
+            raise self.err(key, raw, f"unit '{unit}' is not {what}: {f.describe_bounds()}")
+        return float(value)
+
+    def scalar(self, key, raw, f):
+        if f.kind in ("quantity", "float", "int"):
+            return self.number(key, raw, f)
+        if f.kind == "str":
+            if not isinstance(raw, str) or len(raw) > 2000:
+                raise self.err(key, raw, f.describe_bounds())
+            if f.choices and raw not in f.choices:
+                hint = difflib.get_close_matches(raw, f.choices, n=1)
+                extra = f" (did you mean '{hint[0]}'?)" if hint else ""
+                raise self.err(key, raw, f.describe_bounds() + extra)
+            return raw
+        if f.kind == "bool":
+            if not isinstance(raw, bool):
+                raise self.err(key, raw, f.describe_bounds())
+            return raw
+        if f.kind == "datetime":
+            if isinstance(raw, _dt.datetime):
+                return raw.replace(tzinfo=None)
+            if isinstance(raw, str):
+                try:
+                    return _dt.datetime.fromisoformat(raw).replace(tzinfo=None)
+                except ValueError:
+                    pass
+            raise self.err(key, raw, f.describe_bounds())
+        raise AssertionError(f.kind)  # schema error, not user input
+
+    def value(self, key, raw, f):
+        if not f.array:
+            return self.scalar(key, raw, f)
+        if not isinstance(raw, list) or not (f.min_len <= len(raw) <= f.max_len):
+            raise self.err(key, raw, f.describe_bounds())
+        return [self.scalar(f"{key}[{i}]", r, f) for i, r in enumerate(raw)]
+
+    def section(self, prefix, raw, schema, extra=()):
+        if not isinstance(raw, dict):
+            raise self.err(prefix, raw, "must be a table")
+        out = {}
+        for k in raw:
+            if k not in schema and k not in extra:
+                names = list(schema) + list(extra)
+                hint = difflib.get_close_matches(k, names, n=1)
+                extra_txt = f"; did you mean '{hint[0]}'?" if hint else ""
+                full = f"{prefix}.{k}" if prefix else k
+                raise self.err(full, None, f"unknown key (allowed: {', '.join(names)}){extra_txt}")
+        for k, spec in schema.items():
+            full = f"{prefix}.{k}" if prefix else k
+            if isinstance(spec, dict):
+                extra_keys = tuple(DRIVER_TABLES) if full == "driver" else ()
+                out[k] = self.section(full, raw.get(k, {}), spec, extra=extra_keys)
+            elif k in raw:
+                out[k] = self.value(full, raw[k], spec)
+            elif spec.default is _REQUIRED:
+                raise self.err(full, None, f"is required: {spec.describe_bounds()}")
+            else:
+                out[k] = (
+                    self.value(full, spec.default, spec) if spec.kind != "str" else spec.default
+                )
+        return out
+
+
+def _namespace(d):
+    """Sections become attribute namespaces; ``driver.factors`` stays a dict of variable names."""
+    return SimpleNamespace(
+        **{k: _namespace(v) if isinstance(v, dict) and k != "factors" else v for k, v in d.items()}
+    )
+
+
+@dataclass
+class Case:
+    """A validated case: every value in SI units (angles in rad).
+
+    Attributes
+    ----------
+    path : Path
+        The case file.
+    name, study, description : str
+        From ``[case]``; ``name`` defaults to the file stem.
+    flight, atmosphere, vehicle, driver, output : SimpleNamespace
+        The sections, attribute access by key.
+    data : dict
+        The same values as plain nested dicts (for the summary and the recorder metadata).
+    """
+
+    path: Path
+    name: str
+    study: str
+    description: str
+    flight: SimpleNamespace
+    atmosphere: SimpleNamespace
+    vehicle: SimpleNamespace
+    driver: SimpleNamespace
+    output: SimpleNamespace
+    data: dict = field(repr=False)
+
+    def atmosphere_options(self):
+        """Keyword arguments of :func:`astpe_mdao.atmosphere.atmosphere` and the ``Atmosphere``
+        component (space weather, date, latitude and longitude in deg)."""
+        atm = self.atmosphere
+        return {
+            "f107": atm.f107,
+            "f107a": atm.f107a,
+            "ap": atm.ap,
+            "date": atm.date.isoformat(),
+            "lat": math.degrees(atm.latitude),
+            "lon": math.degrees(atm.longitude),
+        }
+
+
+def load_case(path):
+    """Read and validate a case file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The TOML file.
+
+    Returns
+    -------
+    Case
+
+    Raises
+    ------
+    CaseError
+        Anything wrong with the file: unreadable, bad TOML, unknown or missing keys, bad values,
+        or a design that is infeasible before any computation (e.g. ramps that cannot put their
+        shocks on the lip).
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise CaseError(
+            path, "", None, f"cannot read the case file ({exc.__class__.__name__}: {exc})"
+        ) from None
+    return loads_case(text, path)
+
+
+def loads_case(text, path="<string>"):
+    """Validate a case given as TOML text; ``path`` is used in error messages only."""
+    try:
+        raw = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseError(path, "", None, f"invalid TOML: {exc}") from None
+    except (ValueError, RecursionError) as exc:  # e.g. deeply nested arrays
+        raise CaseError(path, "", None, f"invalid TOML: {exc}") from None
+    ld = _Loader(path)
+    data = ld.section("", raw, SCHEMA, extra=())
+    data["driver"].update(_driver_tables(ld, raw.get("driver", {}), data))
+    if not data["case"]["name"]:
+        data["case"]["name"] = Path(str(path)).stem if path != "<string>" else "case"
+    if not re.fullmatch(r"[A-Za-z0-9_.\-]{1,80}", data["case"]["name"]):
+        raise ld.err(
+            "case.name",
+            data["case"]["name"],
+            "1 to 80 letters, digits, '_', '-' or '.' (it names the output folder)",
+        )
+    _check_study(ld, data)
+    ns = {k: _namespace(v) for k, v in data.items() if k != "case"}
+    return Case(
+        path=Path(str(path)),
+        name=data["case"]["name"],
+        study=data["case"]["study"],
+        description=data["case"]["description"],
+        data=data,
+        **ns,
+    )
+
+
+def _driver_tables(ld, raw, data):
+    """Validate [driver.factors], [[driver.design_vars]] and [[driver.constraints]]."""
+    study = data["case"]["study"]
+    inputs, outputs = INPUTS[study], OUTPUTS[study]
+    out = {"factors": {}, "design_vars": [], "constraints": []}
+    dtype = data["driver"]["type"]
+
+    def var_name(key, name, table, what):
+        if not isinstance(name, str) or name not in table:
+            hint = difflib.get_close_matches(name, table, n=1) if isinstance(name, str) else []
+            extra = f"; did you mean '{hint[0]}'?" if hint else ""
+            raise ld.err(key, name, f"must be {what}: {', '.join(table)}{extra}")
+        return name
+
+    factors = raw.get("factors", {})
+    if not isinstance(factors, dict):
+        raise ld.err("driver.factors", factors, "must be a table: variable = [values]")
+    for name, levels in factors.items():
+        key = f"driver.factors.{name}"
+        var_name(key, name, inputs, "a study input")
+        f = inputs[name][1]
+        if f.array:
+            raise ld.err(
+                key,
+                None,
+                "array inputs cannot be DOE factors; use driver.type = "
+                "'optimize' or several case files",
+            )
+        if not isinstance(levels, list) or not 1 <= len(levels) <= 1000:
+            raise ld.err(
+                key, levels, f"must be a list of 1 to 1000 values, each {f.describe_bounds()}"
+            )
+        out["factors"][name] = [ld.scalar(f"{key}[{i}]", v, f) for i, v in enumerate(levels)]
+
+    for tname, table in (("design_vars", inputs), ("constraints", outputs)):
+        items = raw.get(tname, [])
+        if not isinstance(items, list):
+            raise ld.err(
+                f"driver.{tname}", items, f"must be an array of tables ([[driver.{tname}]])"
+            )
+        for i, item in enumerate(items):
+            key = f"driver.{tname}[{i}]"
+            if not isinstance(item, dict):
+                raise ld.err(key, item, "must be a table")
+            allowed = ("name", "lower", "upper") + (("equals",) if tname == "constraints" else ())
+            for k in item:
+                if k not in allowed:
+                    hint = difflib.get_close_matches(k, allowed, n=1)
+                    extra = f"; did you mean '{hint[0]}'?" if hint else ""
+                    raise ld.err(
+                        f"{key}.{k}", None, f"unknown key (allowed: {', '.join(allowed)}){extra}"
+                    )
+            if "name" not in item:
+                raise ld.err(f"{key}.name", None, "is required")
+            name = var_name(
+                f"{key}.name",
+                item["name"],
+                table,
+                "a study input" if tname == "design_vars" else "a study output",
+            )
+            if tname == "design_vars":
+                f = inputs[name][1]
+            else:
+                f = Field("quantity", "", units=outputs[name][0])
+            entry = {"name": name}
+            for bound in ("lower", "upper", "equals"):
+                if bound in item:
+                    entry[bound] = ld.scalar(f"{key}.{bound}", item[bound], f)
+            if tname == "design_vars" and not ("lower" in entry and "upper" in entry):
+                raise ld.err(key, None, "a design variable needs both lower and upper")
+            if tname == "constraints" and not (set(entry) & {"lower", "upper", "equals"}):
+                raise ld.err(key, None, "a constraint needs lower, upper or equals")
+            if "equals" in entry and ({"lower", "upper"} & set(entry)):
+                raise ld.err(
+                    f"{key}.equals", item["equals"], "cannot be combined with lower or upper"
+                )
+            if "lower" in entry and "upper" in entry and entry["lower"] >= entry["upper"]:
+                raise ld.err(f"{key}.upper", item["upper"], "must be greater than lower")
+            out[tname].append(entry)
+
+    if dtype == "doe" and not out["factors"]:
+        raise ld.err("driver.factors", None, "driver.type = 'doe' needs at least one factor")
+    if dtype == "optimize":
+        if not out["design_vars"]:
+            raise ld.err(
+                "driver.design_vars",
+                None,
+                "driver.type = 'optimize' needs at least one [[driver.design_vars]]",
+            )
+        obj = data["driver"]["objective"]
+        var_name("driver.objective", obj, outputs, "a study output")
+    return out
+
+
+def _check_study(ld, data):
+    """Feasibility checks that need a (cheap) model evaluation before anything is run."""
+    if data["case"]["study"] == "inlet":
+        from astpe_mdao.errors import AstpeAnalysisError
+        from astpe_mdao.vehicle.inlet import inlet_geometry
+
+        inl = data["vehicle"]["inlet"]
+        try:
+            inlet_geometry(
+                inl["design_mach"], inl["ramp_angles"], inl["capture_height"], inl["gamma"]
+            )
+        except AstpeAnalysisError as exc:
+            raise ld.err(
+                "vehicle.inlet.ramp_angles",
+                [f"{math.degrees(a):g} deg" for a in inl["ramp_angles"]],
+                f"no shock-on-lip design at design_mach = {inl['design_mach']:g}: {exc.reason}",
+            ) from None
+
+
+def schema_markdown():
+    """Markdown tables of every key: name, type and allowed values, default, meaning."""
+    lines = []
+
+    def walk(prefix, sec):
+        rows = []
+        for k, spec in sec.items():
+            if isinstance(spec, dict):
+                continue
+            d = (
+                "required"
+                if spec.default is _REQUIRED
+                else (
+                    f"`{spec.default!r}`"
+                    if not isinstance(spec.default, float) or not spec.units
+                    else f"`{_fmt(spec.default, spec.units, spec.shown_units or spec.units)}`"
+                )
+            )
+            rows.append(f"| `{k}` | {spec.describe_bounds()} | {d} | {spec.doc} |")
+        if rows:
+            lines.extend(
+                [
+                    f"\n### `[{prefix}]`\n",
+                    "| key | allowed | default | meaning |",
+                    "|---|---|---|---|",
+                    *rows,
+                ]
+            )
+        for k, spec in sec.items():
+            if isinstance(spec, dict):
+                walk(f"{prefix}.{k}" if prefix else k, spec)
+
+    walk("", SCHEMA)
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":  # python -m astpe_mdao.case  -> the key tables of docs/case-files.md
+    print(schema_markdown())
