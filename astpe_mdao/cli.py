@@ -1,0 +1,228 @@
+"""The ``astpe`` command: run, check, n2, report (DESIGN.md sections 5 and 6).
+
+Exit status: 0 success, 2 bad case file (one line on stderr naming the file, key, value and what
+is allowed), 3 analysis failure (the reason also goes into ``summary.json``).
+"""
+
+import argparse
+import json
+import shutil
+import sys
+import tempfile
+import traceback
+from pathlib import Path
+
+EXIT_OK, EXIT_CASE, EXIT_ANALYSIS = 0, 2, 3
+
+
+def _out_dir(case, out):
+    if out:
+        return Path(out)
+    if case.output.dir:
+        return Path(case.output.dir)
+    return Path("out") / case.name
+
+
+def _load(path):
+    from astpe_mdao.case import load_case
+
+    return load_case(path)
+
+
+def cmd_check(args):
+    """Validate a case file only."""
+    case = _load(args.case)
+    print(f"{args.case}: ok (study '{case.study}', driver '{case.driver.type}')")
+    return EXIT_OK
+
+
+def cmd_n2(args):
+    """Write the N2 diagram of a case's model."""
+    import openmdao.api as om
+
+    from astpe_mdao.problem import build_problem
+
+    case = _load(args.case)
+    out = Path(args.out) if args.out else _out_dir(case, None) / "n2.html"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    prob = build_problem(case)
+    prob.final_setup()
+    om.n2(prob, outfile=str(out), show_browser=False, title=f"astpe-mdao: {case.name}")
+    print(f"wrote {out}")
+    return EXIT_OK
+
+
+def cmd_run(args):
+    """Build, run and post-process a case into DIR (written whole, or not at all)."""
+    import openmdao.api as om
+
+    from astpe_mdao.errors import AstpeAnalysisError
+    from astpe_mdao.post.plots import write_plots
+    from astpe_mdao.problem import build_problem, set_case_inputs, summary_values
+
+    case = _load(args.case)
+    out = _out_dir(case, args.out)
+    # Everything is written into a scratch folder beside DIR and moved into place at the end, so
+    # an interrupted run never leaves a half-written DIR.
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+    tmp.chmod(0o755)
+    status, code = "ok", EXIT_OK
+    try:
+        prob = build_problem(case, recorder_path=tmp / "cases.sql")
+        prob.final_setup()
+        om.n2(
+            prob, outfile=str(tmp / "n2.html"), show_browser=False, title=f"astpe-mdao: {case.name}"
+        )
+        try:
+            if case.driver.type == "none":
+                prob.run_model()
+                prob.record("final")
+            else:
+                result = prob.run_driver()
+                if case.driver.type == "doe":
+                    # The summary describes the case's own point, not the DOE's last one.
+                    set_case_inputs(prob, case)
+                    prob.run_model()
+                elif not result.success:
+                    status, code = f"optimizer did not converge: {result.message}", EXIT_ANALYSIS
+                prob.record("final")
+        except om.AnalysisError as exc:
+            reason = getattr(exc, "reason", None) or str(exc)
+            status, code = f"{type(exc).__name__}: {reason}", EXIT_ANALYSIS
+        values = summary_values(prob) if code == EXIT_OK else {}
+        summary = {
+            "case": case.name,
+            "status": status,
+            "study": case.study,
+            "description": case.description,
+            "case_file": str(case.path),
+            "values": values,
+        }
+        prob.cleanup()
+        if case.output.plots:
+            (tmp / "plots").mkdir(exist_ok=True)
+            try:
+                write_plots(case, tmp / "cases.sql", tmp / "plots", values)
+            except AstpeAnalysisError as exc:  # a plot's own off-design sweep failing entirely
+                summary["plot_warning"] = exc.reason
+        (tmp / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+        if out.exists():
+            shutil.rmtree(out)
+        tmp.rename(out)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    print(f"{case.name}: {status}", file=sys.stdout if code == EXIT_OK else sys.stderr)
+    print(
+        f"wrote {out}/summary.json, cases.sql, n2.html" + (", plots/" if case.output.plots else "")
+    )
+    return code
+
+
+def cmd_report(args):
+    """Read a recorder database back: sources, cases, variables, final values, histories."""
+    from astpe_mdao.post.report import report
+
+    text = report(args.db, plots_dir=args.plots)
+    print(text)
+    return EXIT_OK
+
+
+EPILOG = {
+    "run": "example:\n  astpe run cases/inlet_mach7.toml --out out/inlet_mach7\n\n"
+    "exit status: 0 ok, 2 bad case file, 3 analysis failure (reason in summary.json)",
+    "check": "example:\n  astpe check cases/inlet_mach7.toml",
+    "n2": "example:\n  astpe n2 cases/inlet_mach7.toml --out out/inlet_mach7/n2.html",
+    "report": "example:\n  astpe report out/inlet_mach7/cases.sql --plots out/inlet_mach7/report",
+}
+
+
+def make_parser():
+    """The argument parser (exposed for the documentation and tests)."""
+    p = argparse.ArgumentParser(
+        prog="astpe",
+        description="ASTPE design and analysis of scramjet-powered vehicles (AIAA 2010-1122).",
+        epilog="example:\n  astpe run cases/inlet_mach7.toml\n\n"
+        "'astpe COMMAND --help' describes each command.",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    fmt = argparse.RawDescriptionHelpFormatter
+    r = sub.add_parser(
+        "run",
+        help="build, run and post-process a case",
+        epilog=EPILOG["run"],
+        formatter_class=fmt,
+        description="Build the OpenMDAO problem from CASE, run it (run_model, or "
+        "run_driver when the case defines a driver) and write DIR/summary.json, "
+        "DIR/cases.sql, DIR/n2.html and DIR/plots/*.png.",
+    )
+    r.add_argument("case", help="case file (TOML)")
+    r.add_argument("--out", metavar="DIR", help="output folder (default out/<case name>/)")
+    r.add_argument("--debug", action="store_true", help="show Python tracebacks")
+    r.set_defaults(func=cmd_run)
+    c = sub.add_parser(
+        "check",
+        help="validate a case file only",
+        epilog=EPILOG["check"],
+        formatter_class=fmt,
+        description="Validate CASE without running it.",
+    )
+    c.add_argument("case", help="case file (TOML)")
+    c.add_argument("--debug", action="store_true", help="show Python tracebacks")
+    c.set_defaults(func=cmd_check)
+    n = sub.add_parser(
+        "n2",
+        help="write the N2 diagram of a case",
+        epilog=EPILOG["n2"],
+        formatter_class=fmt,
+        description="Write the N2 diagram (HTML) of the model "
+        "that CASE builds, without running it; no browser is opened.",
+    )
+    n.add_argument("case", help="case file (TOML)")
+    n.add_argument("--out", metavar="FILE", help="HTML file (default out/<case name>/n2.html)")
+    n.add_argument("--debug", action="store_true", help="show Python tracebacks")
+    n.set_defaults(func=cmd_n2)
+    rp = sub.add_parser(
+        "report",
+        help="read a recorder database back",
+        epilog=EPILOG["report"],
+        formatter_class=fmt,
+        description="List the sources, cases and variables "
+        "of an astpe recorder database, print the final values with units, and "
+        "plot driver iteration histories when there are any.",
+    )
+    rp.add_argument("db", help="recorder database (cases.sql)")
+    rp.add_argument(
+        "--plots",
+        metavar="DIR",
+        help="folder for history plots (default: beside the database, report/)",
+    )
+    rp.add_argument("--debug", action="store_true", help="show Python tracebacks")
+    rp.set_defaults(func=cmd_report)
+    return p
+
+
+def main(argv=None):
+    """Entry point of the ``astpe`` console script; returns the exit status."""
+    from astpe_mdao.case import CaseError
+
+    args = make_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except CaseError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_CASE
+    except FileNotFoundError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_CASE
+    except Exception:
+        if getattr(args, "debug", False):
+            raise
+        traceback.print_exc()
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

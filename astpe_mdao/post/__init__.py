@@ -1,0 +1,1 @@
+"""Post-processing: recorder database -> tables, plots and reports (may import OpenMDAO)."""

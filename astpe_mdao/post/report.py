@@ -1,0 +1,175 @@
+"""Read an astpe recorder database back: sources, cases, variables, final values, histories.
+
+Uses ``om.CaseReader`` only; no model is rebuilt, so a database can be read on a machine without
+the case file.
+"""
+
+from pathlib import Path
+
+import numpy as np
+import openmdao.api as om
+
+
+def _fmt_value(v):
+    a = np.asarray(v, dtype=float).reshape(-1)
+    if a.size == 1:
+        return f"{a[0]:.6g}"
+    if a.size <= 6:
+        return "[" + ", ".join(f"{x:.6g}" for x in a) + "]"
+    return f"[{a[0]:.6g}, {a[1]:.6g}, ... {a[-1]:.6g}] ({a.size})"
+
+
+def variable_table(case):
+    """``{promoted name: units}`` of every output recorded in a case."""
+    out = {}
+    for _, m in case.list_outputs(units=True, prom_name=True, out_stream=None):
+        out.setdefault(m["prom_name"], m.get("units"))
+    return dict(sorted(out.items()))
+
+
+def driver_cases(reader):
+    """Driver cases (oldest first) and a boolean array of which ones succeeded."""
+    if "driver" not in reader.list_sources(out_stream=None):
+        return [], np.zeros(0, dtype=bool)
+    ids = reader.list_cases("driver", recurse=False, out_stream=None)
+    cases = [reader.get_case(i) for i in ids]
+    ok = np.array([bool(c.success) for c in cases], dtype=bool)
+    return cases, ok
+
+
+def history_plots(reader, plots_dir):
+    """Plot driver iteration histories (optimisation) or responses against factors (DOE).
+
+    Returns the list of files written (empty when the database holds no driver cases).
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    cases, ok = driver_cases(reader)
+    if not cases:
+        return []
+    plots_dir = Path(plots_dir)
+    plots_dir.mkdir(parents=True, exist_ok=True)
+    first = cases[0]
+    units = variable_table(first)
+    dvs = list(first.get_design_vars(scaled=False))
+    responses = list(first.get_objectives(scaled=False)) + list(first.get_constraints(scaled=False))
+    written = []
+    prom = reader.problem_metadata["abs2prom"]["output"]
+    is_doe = len(responses) == 0
+    if is_doe:
+        # DOE: every scalar output that varies, against the first factor, one series per level
+        # of the second factor (if any).
+        factor = dvs[0]
+        other = dvs[1] if len(dvs) > 1 else None
+
+        def col(name):
+            return np.array([np.asarray(c.get_val(name)).reshape(-1)[0] for c in cases])
+
+        x = col(factor)
+        names = []
+        for n in units:
+            if n in dvs or np.size(first.get_val(n)) != 1:
+                continue
+            y = col(n)[ok]
+            if y.size and np.ptp(y) > 1e-12 * max(1.0, np.max(np.abs(y))):
+                names.append(n)
+        nplot = min(len(names), 12)
+        ncol = 3
+        nrow = max(1, int(np.ceil(nplot / ncol)))
+        fig, axes = plt.subplots(nrow, ncol, figsize=(4 * ncol, 2.8 * nrow), squeeze=False)
+        groups = [(None, ok)]
+        if other is not None:
+            z = col(other)
+            groups = [(lev, ok & (z == lev)) for lev in np.unique(z)]
+        for ax, name in zip(axes.flat, names[:nplot], strict=False):
+            y = col(name)
+            for lev, mask in groups:
+                order = np.argsort(x[mask])
+                label = None if lev is None else f"{prom.get(other, other)} = {lev:.4g}"
+                ax.plot(x[mask][order], y[mask][order], "o-", ms=3, lw=1, label=label)
+            ax.set_xlabel(f"{prom.get(factor, factor)} [{units.get(factor) or '-'}]")
+            ax.set_ylabel(f"{name} [{units.get(name) or '-'}]")
+            ax.grid(True, alpha=0.3)
+        if other is not None and nplot:
+            axes.flat[0].legend(fontsize=7)
+        for ax in list(axes.flat)[nplot:]:
+            ax.set_visible(False)
+        fig.suptitle(f"DOE: {ok.sum()} of {len(cases)} cases succeeded")
+        fig.tight_layout()
+        path = plots_dir / "doe_responses.png"
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        return [path]
+    for group, names in (("design_variables", dvs), ("responses", responses)):
+        fig, ax = plt.subplots(figsize=(7, 4))
+        for name in names:
+            y = np.array([np.asarray(c.get_val(name)).reshape(-1) for c in cases])
+            for j in range(y.shape[1]):
+                label = prom.get(name, name) + (f"[{j}]" if y.shape[1] > 1 else "")
+                ax.plot(np.arange(len(cases)), y[:, j], "o-", ms=3, label=label)
+        ax.set_xlabel("driver iteration")
+        ax.set_ylabel("value (SI)")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+        ax.set_title(group.replace("_", " "))
+        fig.tight_layout()
+        path = plots_dir / f"history_{group}.png"
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        written.append(path)
+    return written
+
+
+def report(db, plots_dir=None):
+    """Text report of a recorder database; writes history plots when there are driver cases.
+
+    Parameters
+    ----------
+    db : str or Path
+        SQLite recorder file written by ``astpe run``.
+    plots_dir : str or Path, optional
+        Where the history plots go (default ``<db folder>/report``).
+
+    Returns
+    -------
+    str
+    """
+    db = Path(db)
+    if not db.is_file():
+        raise FileNotFoundError(f"no recorder database at {db}")
+    reader = om.CaseReader(str(db))
+    lines = [f"recorder database: {db}"]
+    sources = reader.list_sources(out_stream=None)
+    lines.append("sources: " + ", ".join(sources))
+    for src in sources:
+        ids = reader.list_cases(src, recurse=False, out_stream=None)
+        bad = sum(1 for i in ids if not reader.get_case(i).success)
+        lines.append(f"  {src}: {len(ids)} cases" + (f" ({bad} failed)" if bad else ""))
+    final = None
+    if "problem" in sources:
+        ids = reader.list_cases("problem", recurse=False, out_stream=None)
+        if ids:
+            final = reader.get_case(ids[-1])
+    if final is None:
+        cases, ok = driver_cases(reader)
+        final = cases[-1] if cases else None
+    units = variable_table(final) if final is not None else {}
+    lines.append(f"variables: {len(units)} outputs")
+    if final is not None:
+        lines.append(f"\nfinal values (case '{final.name}'):")
+        w = max(len(n) for n in units) if units else 10
+        lines.append(f"  {'name':<{w}}  {'value':>14}  units")
+        for name, u in units.items():
+            try:
+                v = final.get_val(name)
+            except KeyError:
+                continue
+            lines.append(f"  {name:<{w}}  {_fmt_value(v):>14}  {u or '-'}")
+    pdir = Path(plots_dir) if plots_dir else db.parent / "report"
+    written = history_plots(reader, pdir)
+    if written:
+        lines.append("\nhistory plots: " + ", ".join(str(p) for p in written))
+    return "\n".join(lines)

@@ -1,0 +1,112 @@
+"""Case -> ``om.Problem``: model, driver and recorders (DESIGN.md sections 2 and 6).
+
+:func:`build_problem` turns a validated :class:`~astpe_mdao.case.Case` into a set-up problem whose
+recorder writes to a path the caller chooses (never a bare file name, which OpenMDAO would put
+under ``<problem>_out/``). :func:`run_case` runs it and returns the summary of DESIGN.md section 6.
+"""
+
+import itertools
+import math
+from pathlib import Path
+
+import numpy as np
+import openmdao.api as om
+
+from astpe_mdao.case import INPUTS, OUTPUTS
+from astpe_mdao.model import build_model
+
+
+def _input_values(case):
+    """Initial values of the study inputs, SI, from the case."""
+    out = {}
+    for name, (key, _) in INPUTS[case.study].items():
+        node = case.data
+        for part in key.split("."):
+            node = node[part]
+        out[name] = node
+    return out
+
+
+def build_problem(case, recorder_path=None, name=None):
+    """Build and set up the problem for ``case``.
+
+    Parameters
+    ----------
+    case : Case
+        A validated case.
+    recorder_path : str or Path, optional
+        SQLite recorder file; the problem and (if any) driver cases are recorded there.
+    name : str, optional
+        Problem name (default: the case name).
+
+    Returns
+    -------
+    om.Problem
+        Set up (``force_alloc_complex=True``), initial values set from the case.
+    """
+    prob = om.Problem(model=build_model(case), name=name or case.name, reports=False)
+    drv = case.driver
+    if drv.type == "doe":
+        names = list(drv.factors)
+        levels = [drv.factors[n] for n in names]
+        cases = [list(zip(names, combo, strict=True)) for combo in itertools.product(*levels)]
+        prob.driver = om.DOEDriver(om.ListGenerator(cases))
+        for n in names:
+            prob.model.add_design_var(n)
+    elif drv.type == "optimize":
+        prob.driver = om.ScipyOptimizeDriver(
+            optimizer=drv.optimizer, maxiter=drv.maxiter, tol=drv.tol, disp=False
+        )
+        for dv in drv.design_vars:
+            prob.model.add_design_var(dv["name"], lower=dv["lower"], upper=dv["upper"])
+        prob.model.add_objective(drv.objective, scaler=-1.0 if drv.maximize else 1.0)
+        for con in drv.constraints:
+            prob.model.add_constraint(
+                con["name"],
+                lower=con.get("lower"),
+                upper=con.get("upper"),
+                equals=con.get("equals"),
+            )
+    if recorder_path is not None:
+        rec = om.SqliteRecorder(str(Path(recorder_path)))
+        prob.add_recorder(rec)
+        prob.recording_options["includes"] = ["*"]
+        prob.recording_options["record_inputs"] = True
+        if drv.type != "none":
+            prob.driver.add_recorder(rec)
+            prob.driver.recording_options["includes"] = ["*"]
+            prob.driver.recording_options["record_desvars"] = True
+            prob.driver.recording_options["record_objectives"] = True
+            prob.driver.recording_options["record_constraints"] = True
+    prob.setup(force_alloc_complex=True)
+    set_case_inputs(prob, case)
+    return prob
+
+
+def set_case_inputs(prob, case):
+    """Set every study input of ``prob`` to its value in ``case`` (SI)."""
+    for k, v in _input_values(case).items():
+        prob.set_val(k, np.asarray(v, dtype=float))
+
+
+def summary_values(prob):
+    """``{name: {"value": v, "units": u}}`` for every promoted output (study inputs included)."""
+    values = {}
+    for _, meta in prob.model.list_outputs(prom_name=True, units=True, out_stream=None):
+        prom = meta["prom_name"]
+        if prom not in values:
+            values[prom] = {"value": _jsonable(prob.get_val(prom)), "units": meta["units"]}
+    return dict(sorted(values.items()))
+
+
+def _jsonable(v):
+    a = np.asarray(v, dtype=float)
+    if a.size == 1:
+        x = float(a.reshape(-1)[0])
+        return x if math.isfinite(x) else None
+    return [float(x) if math.isfinite(x) else None for x in a.reshape(-1)]
+
+
+def output_units(study):
+    """SI units of each study output that may be an objective or constraint."""
+    return {k: v[0] for k, v in OUTPUTS[study].items()}

@@ -1,0 +1,129 @@
+"""The astpe command end to end: outputs, exit statuses, messages."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from astpe_mdao.cli import main, make_parser
+
+ROOT = Path(__file__).resolve().parents[1]
+BASE = ROOT / "cases" / "inlet_mach7.toml"
+
+
+def _write(tmp_path, text, name="case.toml"):
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+def test_run_writes_the_four_outputs(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert main(["run", str(BASE), "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["case"] == "inlet_mach7" and summary["status"] == "ok"
+    v = summary["values"]
+    assert v["mass_capture"]["value"] == pytest.approx(1.0, abs=1e-12)
+    assert v["altitude"] == {"value": 27000.0, "units": "m"}
+    assert v["p_throat"]["units"] == "Pa"
+    assert (out / "cases.sql").stat().st_size > 0
+    assert "<html" in (out / "n2.html").read_text()[:2000].lower()
+    assert sorted(p.name for p in (out / "plots").glob("*.png")) == [
+        "inlet_flowpath.png",
+        "inlet_off_design.png",
+    ]
+    # No scratch folder is left beside DIR.
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]
+
+
+def test_report_reads_the_database_back(tmp_path, capsys):
+    out = tmp_path / "run"
+    main(["run", str(BASE), "--out", str(out)])
+    capsys.readouterr()
+    assert main(["report", str(out / "cases.sql")]) == 0
+    text = capsys.readouterr().out
+    assert "sources: problem" in text
+    assert "mass_capture" in text and "p_throat" in text and "Pa" in text
+
+
+def test_bad_case_exits_2_with_one_line(tmp_path):
+    bad = _write(tmp_path, BASE.read_text().replace('"5.5 deg", "5.5 deg"', '"5.5 deg", "99 deg"'))
+    r = subprocess.run(
+        [sys.executable, "-m", "astpe_mdao.cli", "run", str(bad), "--out", str(tmp_path / "o")],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1
+    assert "vehicle.inlet.ramp_angles[1]" in lines[0] and '"99 deg"' in lines[0]
+    assert not (tmp_path / "o").exists()
+
+
+def test_analysis_failure_exits_3_and_records_the_reason(tmp_path):
+    case = _write(
+        tmp_path, BASE.read_text().replace("mach = 7.0\naltitude", "mach = 1.3\naltitude")
+    )
+    out = tmp_path / "o"
+    assert main(["run", str(case), "--out", str(out)]) == 3
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"].startswith("InletUnstartError: ")
+    assert "detached" in summary["status"]
+    assert (out / "n2.html").exists() and (out / "cases.sql").exists()
+
+
+def test_check_and_n2(tmp_path, capsys):
+    assert main(["check", str(BASE)]) == 0
+    assert "ok" in capsys.readouterr().out
+    n2 = tmp_path / "n2.html"
+    assert main(["n2", str(BASE), "--out", str(n2)]) == 0
+    assert n2.stat().st_size > 10000
+
+
+def test_doe_case_records_every_point_and_plots(tmp_path, capsys):
+    text = (ROOT / "cases" / "inlet_sweep.toml").read_text()
+    text = text.replace("mach = [4.0, 5.0, 6.0, 6.5, 7.0, 7.5, 8.0, 9.0, 10.0]", "mach = [5, 7, 9]")
+    out = tmp_path / "doe"
+    assert main(["run", str(_write(tmp_path, text, "inlet_sweep.toml")), "--out", str(out)]) == 0
+    assert (out / "plots" / "doe_responses.png").exists()
+    capsys.readouterr()
+    main(["report", str(out / "cases.sql")])
+    assert "driver: 9 cases" in capsys.readouterr().out
+
+
+def test_optimize_case_converges_to_the_same_optimum_from_two_starts(tmp_path):
+    text = (ROOT / "cases" / "inlet_optimize.toml").read_text()
+    results = []
+    for start in ('"5.5 deg", "5.5 deg", "5.5 deg"', '"8 deg", "7 deg", "6 deg"'):
+        out = tmp_path / f"opt{len(results)}"
+        case = _write(
+            tmp_path, text.replace('"5.5 deg", "5.5 deg", "5.5 deg"', start), "inlet_optimize.toml"
+        )
+        assert main(["run", str(case), "--out", str(out)]) == 0
+        results.append(json.loads((out / "summary.json").read_text())["values"])
+    assert (tmp_path / "opt0" / "plots" / "history_responses.png").exists()
+    a, b = results
+    assert a["T_throat"]["value"] == pytest.approx(1000.0, rel=1e-6)  # the active constraint
+    assert a["ke_efficiency_throat"]["value"] == pytest.approx(
+        b["ke_efficiency_throat"]["value"], abs=1e-7
+    )
+    assert a["ramp_angles"]["value"] == pytest.approx(b["ramp_angles"]["value"], abs=1e-4)
+
+
+@pytest.mark.parametrize("cmd", ["run", "check", "n2", "report"])
+def test_every_command_has_help_with_an_example(cmd):
+    sub = make_parser()._subparsers._group_actions[0].choices[cmd]
+    assert "example:" in sub.format_help()
+
+
+def test_console_script_is_installed():
+    r = subprocess.run(
+        ["astpe", "--help"],
+        capture_output=True,
+        text=True,
+        env={"PATH": str(Path(sys.executable).parent)},
+    )
+    assert r.returncode == 0 and "astpe run" in r.stdout
