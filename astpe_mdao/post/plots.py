@@ -90,7 +90,7 @@ def inlet_off_design(case, values, path):
         y_lip=float(_val(values, "y_lip")),
         x_shoulder=None,
         y_shoulder=None,
-        throat_height=None,
+        throat_height=float(_val(values, "throat_height")),
         ramp_lengths=None,
     )
     machs = np.linspace(max(1.2, 0.5 * inl.design_mach), 1.6 * inl.design_mach, 61)
