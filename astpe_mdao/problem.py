@@ -16,6 +16,24 @@ from astpe_mdao.case import INPUTS, OUTPUTS
 from astpe_mdao.model import build_model
 
 
+class DOEDriver(om.DOEDriver):
+    """``om.DOEDriver`` that records whether each point succeeded.
+
+    OpenMDAO 3.45's DOEDriver catches an ``AnalysisError`` and notes it in ``self._metadata``
+    but records every case with ``success = 1`` (it does not override
+    ``_get_recorder_metadata``), so failed points would look valid in the database. This passes
+    the point's own success flag and message to the recorder.
+    """
+
+    def _get_recorder_metadata(self, case_name):
+        meta = super()._get_recorder_metadata(case_name)
+        own = getattr(self, "_metadata", None)
+        if own:
+            meta["success"] = own["success"]
+            meta["msg"] = own["msg"]
+        return meta
+
+
 def _input_values(case):
     """Initial values of the study inputs, SI, from the case."""
     out = {}
@@ -50,7 +68,7 @@ def build_problem(case, recorder_path=None, name=None):
         names = list(drv.factors)
         levels = [drv.factors[n] for n in names]
         cases = [list(zip(names, combo, strict=True)) for combo in itertools.product(*levels)]
-        prob.driver = om.DOEDriver(om.ListGenerator(cases))
+        prob.driver = DOEDriver(om.ListGenerator(cases))
         for n in names:
             prob.model.add_design_var(n)
     elif drv.type == "optimize":

@@ -94,6 +94,24 @@ def test_doe_case_records_every_point_and_plots(tmp_path, capsys):
     assert "driver: 9 cases" in capsys.readouterr().out
 
 
+def test_doe_records_failed_points_as_failed(tmp_path, capsys):
+    text = (ROOT / "cases" / "inlet_sweep.toml").read_text()
+    text = text.replace("mach = [4.0, 5.0, 6.0, 6.5, 7.0, 7.5, 8.0, 9.0, 10.0]", "mach = [1.3, 7]")
+    out = tmp_path / "doe"
+    assert main(["run", str(_write(tmp_path, text, "inlet_sweep.toml")), "--out", str(out)]) == 0
+    capsys.readouterr()
+    main(["report", str(out / "cases.sql")])
+    assert "driver: 6 cases (3 failed)" in capsys.readouterr().out
+    import openmdao.api as om
+
+    reader = om.CaseReader(str(out / "cases.sql"))
+    for name in reader.list_cases("driver", out_stream=None):
+        c = reader.get_case(name)
+        assert c.success == (c.get_val("mach")[0] > 2.0)
+        if not c.success:
+            assert "InletUnstartError" in c.msg
+
+
 def test_optimize_case_converges_to_the_same_optimum_from_two_starts(tmp_path):
     text = (ROOT / "cases" / "inlet_optimize.toml").read_text()
     results = []

@@ -146,8 +146,14 @@ def report(db, plots_dir=None):
     lines.append("sources: " + ", ".join(sources))
     for src in sources:
         ids = reader.list_cases(src, recurse=False, out_stream=None)
-        bad = sum(1 for i in ids if not reader.get_case(i).success)
-        lines.append(f"  {src}: {len(ids)} cases" + (f" ({bad} failed)" if bad else ""))
+        failed = [c for c in (reader.get_case(i) for i in ids) if not c.success]
+        lines.append(f"  {src}: {len(ids)} cases" + (f" ({len(failed)} failed)" if failed else ""))
+        reasons = {}
+        for c in failed:  # the last line of the recorded traceback is the reason
+            text = (c.msg or "").strip().splitlines()
+            reasons.setdefault(text[-1] if text else "no reason recorded", c.name)
+        for reason, name in list(reasons.items())[:5]:
+            lines.append(f"    failed, e.g. {name}: {reason}")
     final = None
     if "problem" in sources:
         ids = reader.list_cases("problem", recurse=False, out_stream=None)
