@@ -15,6 +15,12 @@ from pathlib import Path
 EXIT_OK, EXIT_CASE, EXIT_ANALYSIS = 0, 2, 3
 
 
+def _fmt(value):
+    if isinstance(value, list):
+        return "[" + ", ".join(f"{x:.5g}" for x in value) + "]"
+    return f"{value:.6g}"
+
+
 def _out_dir(case, out):
     if out:
         return Path(out)
@@ -56,6 +62,7 @@ def cmd_run(args):
     """Build, run and post-process a case into DIR (written whole, or not at all)."""
     import openmdao.api as om
 
+    from astpe_mdao.case import OUTPUTS
     from astpe_mdao.errors import AstpeAnalysisError
     from astpe_mdao.post.plots import write_plots
     from astpe_mdao.problem import build_problem, set_case_inputs, summary_values
@@ -114,6 +121,10 @@ def cmd_run(args):
         shutil.rmtree(tmp, ignore_errors=True)
         raise
     print(f"{case.name}: {status}", file=sys.stdout if code == EXIT_OK else sys.stderr)
+    for name in OUTPUTS[case.study]:
+        if name in values:
+            v = values[name]
+            print(f"  {name:<22} {_fmt(v['value']):>14}  {v['units'] or ''}")
     print(
         f"wrote {out}/summary.json, cases.sql, n2.html" + (", plots/" if case.output.plots else "")
     )

@@ -292,3 +292,12 @@ def test_mutated_valid_cases_load_or_raise_case_error(mutations):
         assert re.match(r"mutant\.toml: ", str(e))
     else:
         assert case.study == "inlet"
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.text(max_size=300))
+def test_arbitrary_text_loads_or_raises_case_error(text):
+    try:
+        loads_case(text, "text.toml")
+    except CaseError as e:
+        assert str(e).startswith("text.toml: ")

@@ -75,6 +75,12 @@ def test_analysis_failure_exits_3_and_records_the_reason(tmp_path):
     assert (out / "n2.html").exists() and (out / "cases.sql").exists()
 
 
+def test_missing_case_file_exits_2(tmp_path, capsys):
+    assert main(["check", str(tmp_path / "nope.toml")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and "nope.toml" in err and "cannot read" in err
+
+
 def test_check_and_n2(tmp_path, capsys):
     assert main(["check", str(BASE)]) == 0
     assert "ok" in capsys.readouterr().out

@@ -29,7 +29,12 @@ raises :class:`ShockInteractionError` instead of returning a number.
 The cowl-plane state is the one-dimensional *stream-thrust average* of the captured flow (mass,
 momentum normal to the cowl plane and total enthalpy conserved; Heiser and Pratt section 5.2 and
 Riggins, Journal of Propulsion and Power 13(3), 1997), taken along the direction of the last ramp
-surface, so that on design it equals the uniform state behind the last ramp shock exactly. The
+surface, so that on design it equals the uniform state behind the last ramp shock exactly. Above
+the design Mach number part of the cowl plane carries flow that the ramp shocks have not yet
+turned (they reach the cowl downstream of the lip); the average mixes it out, so the reported
+recovery there includes a mixing loss that the real internal shock reflections partly avoid:
+read it as a lower bound. The isolator-entrance state is the averaged state behind an oblique
+cowl shock turning it parallel to the body axis. The
 kinetic-energy efficiency follows from its total-pressure recovery (Heiser and Pratt, the
 relation between eta_KE and pi_c for a calorically perfect gas, section 5.2.2).
 

@@ -19,8 +19,7 @@ from astpe_mdao.errors import AtmosphereRangeError
 # longitude and UT (lst = sec/3600 + lon/15), so lon is chosen to make lst = 16.
 CASE_DATE = "2001-06-21T08:03:20"  # doy 172 of a non-leap year, 29000 s UT
 CASE_LON = 15.0 * (16.0 - 29000.0 / 3600.0)  # = 119.1667 deg, lst = 16 h
-CASE = {"f107": 150.0, "f107a": 150.0, "ap": 4.0, "date": CASE_DATE, "lat": 60.0,
-        "lon": CASE_LON}
+CASE = {"f107": 150.0, "f107a": 150.0, "ap": 4.0, "date": CASE_DATE, "lat": 60.0, "lon": CASE_LON}
 
 
 @pytest.fixture

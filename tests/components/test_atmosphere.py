@@ -17,8 +17,7 @@ OUT = {"p_inf": "p", "T_inf": "T", "rho_inf": "rho", "a_inf": "a", "mu_inf": "mu
 
 def make_problem(altitudes, **options):
     prob = om.Problem(reports=False)
-    prob.model.add_subsystem("atm", Atmosphere(num_nodes=len(altitudes), **options),
-                             promotes=["*"])
+    prob.model.add_subsystem("atm", Atmosphere(num_nodes=len(altitudes), **options), promotes=["*"])
     prob.setup(force_alloc_complex=True)
     prob.set_val("altitude", np.asarray(altitudes, dtype=float), units="m")
     prob.run_model()
