@@ -22,6 +22,18 @@ integrating the ODE past the cone surface, where the continued solution is singu
 The weak root is bracketed on a coarse beta grid (no sign change -> detached), refined with the
 Illinois method on real values, and then, for complex input, Newton steps in complex arithmetic
 (dR/dbeta from a real central difference) converge the complex-step part of beta.
+
+That robust path is the fallback. The fast path (``_fast_solve``, tried first for every cone)
+integrates from the shock to the cone itself with a fixed-grid eighth-order Dormand-Prince
+(DOP853) scheme on 45 steps (graded as in ``_grid``), takes the shooting residual
+V_theta'(theta_c), and runs Newton on the shock angle from Rasmussen's hypersonic approximation,
+first on a 15-step grid and then on the fine one, with dR/dbeta from a complex step on beta. Only
+weak-branch roots inside [max(mu, theta_c), pi/2] are accepted; cones that do not converge (and
+detached cones) go through the robust path. For complex input one complex Newton step at the
+converged real root converges the complex-step part exactly. Measured (``python
+benchmarks/gasdynamics.py`` and single calls): one cone 9 ms real / 11 ms complex, 1000 cones
+0.27 s / 0.33 s, against 226 / 357 ms and 2.1 / 2.8 s for the robust path alone; shock angles
+agree with it to 4e-10 rad, within its own discretisation error.
 """
 
 from dataclasses import dataclass
@@ -251,6 +263,291 @@ def _illinois(m, c, g, lo, hi, tol=1e-14, maxiter=80):
     raise ConvergenceError("taylor_maccoll: shock-angle iteration did not converge")
 
 
+def _solve_slow(mach, cone, gamma, tol, maxiter):
+    """Bracketing + Illinois shooting on the RK4 grid (robust path); returns beta, V_r' surface."""
+    m, c, g = np.real(mach), np.real(cone), np.real(gamma)
+    lo, hi, ok = _bracket(m, c, g)
+    if not np.all(ok):
+        i = first_index(~ok)
+        raise ShockDetachedError(_cone_message(m[i], c[i], g[i]))
+    b = _illinois(m, c, g, lo, hi)
+    if np.iscomplexobj(mach):
+        h = 1e-7 * b
+        dr = (_residual(m, b + h, c, g) - _residual(m, b - h, c, g)) / (2.0 * h)
+        b = b.astype(complex)
+        for it in range(maxiter):
+            step = _residual(mach, b, cone, gamma) / dr
+            b = b - step
+            if np.all(np.abs(step.imag) <= tol * np.abs(b.imag) + 1e-300):
+                break
+            if it == maxiter - 1:
+                raise ConvergenceError(
+                    "taylor_maccoll: complex Newton on the shock angle did not converge"
+                )
+    _, vr_c, found, _ = _surface(mach, b, gamma, 0.5 * c)
+    if not found.all():
+        raise ConvergenceError("taylor_maccoll: cone surface not reached")
+    return b, vr_c
+
+
+def _solve_live(mach, cone, gamma, tol, maxiter):
+    """Shock angle and surface V_r' of cones with a positive half-angle.
+
+    Fast path (``_fast_solve``) first; for complex input one complex Newton step at the converged
+    real beta_e converges the complex-step part exactly (R is linear in it; dR/dbeta is the exact
+    complex-step slope of the same discrete residual), and V_r' on the surface follows from the
+    implicit-function theorem, V_r'(beta) = V_r'(beta_e) + dV_r'/dbeta (beta - beta_e). Cones
+    where the fast path does not converge go through ``_solve_slow`` (detachment is detected
+    there).
+    """
+    m, c, g = np.real(mach), np.real(cone), np.real(gamma)
+    be, b, dr, vr_e, dvr, frac, ok = _fast_solve(m, c, g)
+    if np.iscomplexobj(mach):
+        vr_x, vt_x = _shoot(mach, be + 0j, cone, gamma, frac)
+        b = be - vt_x / dr
+        vr_c = vr_x + dvr * (b - be)
+    else:
+        vr_c = vr_e + dvr * (b - be)
+    if not ok.all():
+        bad = np.flatnonzero(~ok)
+        b[bad], vr_c[bad] = _solve_slow(mach[bad], cone[bad], gamma[bad], tol, maxiter)
+    return b, vr_c
+
+
+# --- Fast path: fixed-grid DOP853 shooting to the cone with Newton on the shock angle ----------
+#
+# Eighth-order explicit Runge-Kutta tableau of Dormand & Prince (Prince, P. J. and Dormand, J. R.,
+# "High order embedded Runge-Kutta formulae", J. Comput. Appl. Math. 7 (1981) 67-75; the 12-stage
+# DOP853 coefficients of Hairer, Norsett & Wanner, *Solving Ordinary Differential Equations I*,
+# 2nd ed., section II.10, as distributed with Hairer's dop853.f). Rows: (column, a_ij) pairs.
+_DP_A = (
+    (),
+    ((0, 0.05260015195876773),),
+    ((0, 0.0197250569845379), (1, 0.0591751709536137)),
+    ((0, 0.02958758547680685), (2, 0.08876275643042054)),
+    ((0, 0.2413651341592667), (2, -0.8845494793282861), (3, 0.924834003261792)),
+    ((0, 0.037037037037037035), (3, 0.17082860872947386), (4, 0.12546768756682242)),
+    (
+        (0, 0.037109375),
+        (3, 0.17025221101954405),
+        (4, 0.06021653898045596),
+        (5, -0.017578125),
+    ),
+    (
+        (0, 0.03709200011850479),
+        (3, 0.17038392571223998),
+        (4, 0.10726203044637328),
+        (5, -0.015319437748624402),
+        (6, 0.008273789163814023),
+    ),
+    (
+        (0, 0.6241109587160757),
+        (3, -3.3608926294469414),
+        (4, -0.868219346841726),
+        (5, 27.59209969944671),
+        (6, 20.154067550477894),
+        (7, -43.48988418106996),
+    ),
+    (
+        (0, 0.47766253643826434),
+        (3, -2.4881146199716677),
+        (4, -0.590290826836843),
+        (5, 21.230051448181193),
+        (6, 15.279233632882423),
+        (7, -33.28821096898486),
+        (8, -0.020331201708508627),
+    ),
+    (
+        (0, -0.9371424300859873),
+        (3, 5.186372428844064),
+        (4, 1.0914373489967295),
+        (5, -8.149787010746927),
+        (6, -18.52006565999696),
+        (7, 22.739487099350505),
+        (8, 2.4936055526796523),
+        (9, -3.0467644718982196),
+    ),
+    (
+        (0, 2.273310147516538),
+        (3, -10.53449546673725),
+        (4, -2.0008720582248625),
+        (5, -17.9589318631188),
+        (6, 27.94888452941996),
+        (7, -2.8589982771350235),
+        (8, -8.87285693353063),
+        (9, 12.360567175794303),
+        (10, 0.6433927460157636),
+    ),
+)
+_DP_B = (
+    (0, 0.054293734116568765),
+    (5, 4.450312892752409),
+    (6, 1.8915178993145003),
+    (7, -5.801203960010585),
+    (8, 0.3111643669578199),
+    (9, -0.1521609496625161),
+    (10, 0.20136540080403034),
+    (11, 0.04471061572777259),
+)
+_DP_C = np.array(
+    [
+        0.0,
+        0.05260015195876773,
+        0.0789002279381516,
+        0.1183503419072274,
+        0.2816496580927726,
+        0.3333333333333333,
+        0.25,
+        0.3076923076923077,
+        0.6512820512820513,
+        0.6,
+        0.8571428571428571,
+        1.0,
+    ]
+)
+# Grids of the fast path (same construction as ``_grid``, from beta to the cone itself). "fine":
+# shock angle within ~3e-11 rad of a 4x refined RK4 reference over Mach 1.5-20 and 5-95 % of
+# max_cone_angle; "coarse" only supplies the starting point of the fine Newton steps.
+_FAST_GRID = {
+    "fine": {"n1": 15, "n2": 30, "eps": 3e-2, "d1": 0.01, "p": 2.0},
+    "coarse": {"n1": 5, "n2": 10, "eps": 3e-2, "d1": 0.01, "p": 2.0},
+}
+_DP_AM = np.zeros((12, 12))
+for _i, _row in enumerate(_DP_A):
+    for _j, _a in _row:
+        _DP_AM[_i, _j] = _a
+_DP_BV = np.zeros(12)
+for _j, _b in _DP_B:
+    _DP_BV[_j] = _b
+_N_SCALAR = 6  # batches up to this size are integrated per cone with Python complex scalars
+_H_CS = 1e-30  # complex step on beta for dR/dbeta in the real Newton iterations
+
+
+def _fast_fractions(m, beta, cone, grid):
+    """Real grid fractions (theta_k - beta) / (cone - beta) in [0, 1], shape (n1 + n2 + 1, n).
+
+    As ``_grid``: ``n1`` steps growing geometrically from eps (beta - mu) next to the shock (weak
+    shocks leave a nearly sonic cross-flow), then ``n2`` steps with ln(theta) proportional to s^p
+    ending exactly on the cone surface.
+    """
+    n1, n2, p = grid["n1"], grid["n2"], grid["p"]
+    mu = np.arcsin(1.0 / m)
+    span = beta - cone
+    eps = grid["eps"] * (beta - mu) + 1e-14 * beta
+    d1 = grid["d1"] * span
+    ratio = np.maximum(d1 / eps, 1.0)
+    near = eps * ratio ** (np.arange(n1)[:, None] / (n1 - 1))
+    th1 = beta - d1
+    s = (np.arange(1, n2 + 1) / n2)[:, None] ** p
+    far = beta - th1 * np.exp(np.log(cone / th1) * s)
+    return np.concatenate([np.zeros((1, len(beta))), near, far]) / span
+
+
+def _dp_march(vr, vt, h, cot, k):
+    """DOP853 steps of the Taylor-Maccoll system (eq. 10.15) over given steps (generic operands).
+
+    ``vr``, ``vt``, ``k`` are numpy arrays or Python scalars; ``h[j]`` the step sizes and
+    ``cot[j][i]`` cot(theta_j + c_i h_j) at the stage nodes.
+    """
+    for hj, cj in zip(h, cot, strict=True):
+        kr, kt = [], []
+        for row, ct in zip(_DP_A, cj, strict=True):
+            if row:
+                yr = vr + hj * sum(a * kr[i] for i, a in row)
+                yt = vt + hj * sum(a * kt[i] for i, a in row)
+            else:
+                yr, yt = vr, vt
+            yt2 = yt * yt
+            a2 = k * (1.0 - yr * yr - yt2)
+            kr.append(yt)
+            kt.append((yt2 * yr - a2 * (2.0 * yr + yt * ct)) / (a2 - yt2))
+        vr = vr + hj * sum(b * kr[i] for i, b in _DP_B)
+        vt = vt + hj * sum(b * kt[i] for i, b in _DP_B)
+    return vr, vt
+
+
+def _dp_march_batch(vr, vt, h, cot, k):
+    """As ``_dp_march`` for arrays, the stage sums as one matrix product over stacked stages."""
+    n = vr.shape[0]
+    y = np.stack([vr, vt])
+    kk = np.empty((12, 2, n), dtype=np.result_type(y, h, cot))
+    for hj, cj in zip(h, cot, strict=True):
+        for i in range(12):
+            if i:
+                yi = y + hj * (_DP_AM[i, :i] @ kk[:i].reshape(i, 2 * n)).reshape(2, n)
+                yr, yt = yi
+            else:
+                yr, yt = y
+            yt2 = yt * yt
+            a2 = k * (1.0 - yr * yr - yt2)
+            kk[i, 0] = yt
+            kk[i, 1] = (yt2 * yr - a2 * (2.0 * yr + yt * cj[i])) / (a2 - yt2)
+        y = y + hj * (_DP_BV @ kk.reshape(12, 2 * n)).reshape(2, n)
+    return y[0], y[1]
+
+
+def _shoot(mach, beta, cone, gamma, frac):
+    """V_r', V_theta' at theta = cone, integrating eq. 10.15 inwards from the shock at ``beta``.
+
+    The grid theta_k = beta + (cone - beta) frac_k carries complex parts of beta and the cone.
+    Small batches run the step loop per cone on Python complex scalars (no array overhead).
+    """
+    with np.errstate(all="ignore"):
+        vr, vt = _post_shock(mach, beta, gamma)
+        th = beta + (cone - beta) * frac
+        h = th[1:] - th[:-1]
+        cot = 1.0 / np.tan(th[:-1, None, :] + h[:, None, :] * _DP_C[None, :, None])
+        k = 0.5 * (gamma - 1.0) + 0.0 * vr
+        if len(vr) > _N_SCALAR:
+            return _dp_march_batch(vr, vt, h, cot, k)
+        res = [
+            _dp_march(
+                complex(vr[i]),
+                complex(vt[i]),
+                h[:, i].tolist(),
+                cot[:, :, i].tolist(),
+                complex(k[i]),
+            )
+            for i in range(len(vr))
+        ]
+    return np.array([r[0] for r in res]), np.array([r[1] for r in res])
+
+
+def _fast_solve(m, c, g):
+    """Real Newton on R(beta) = V_theta'(cone; beta) with dR/dbeta by complex step on beta.
+
+    Starts from the hypersonic cone approximation of Rasmussen (Rasmussen, M. L., *Hypersonic
+    Flow*, Wiley 1994, section 5.3: sin(beta) / sin(theta_c) = [(g+1)/2 + 1/(M sin theta_c)^2]^1/2),
+    iterates on the coarse grid, then on the fine grid. Only weak-branch roots (dR/dbeta > 0) are
+    accepted. Returns beta_e (last evaluation point), beta, dR/dbeta, V_r', dV_r'/dbeta at beta_e,
+    the fine fractions at beta_e and a mask of the converged cones.
+    """
+    mu = np.maximum(np.arcsin(1.0 / m), c)  # lower bound of the shock angle
+    top = 0.5 * np.pi - 1e-6
+    s = np.sin(c) * np.sqrt(0.5 * (g + 1.0) + 1.0 / (m * np.sin(c)) ** 2)
+    b = np.where(s < 1.0, np.arcsin(np.minimum(s, 1.0)), 0.5 * (mu + top))
+    b = np.minimum(np.maximum(b, mu + 1e-3 * (top - mu)), top)
+    for grid, nit, tol in (("coarse", 12, 1e-8), ("fine", 4, 1e-11)):
+        conv = np.zeros(len(m), dtype=bool)
+        for _ in range(nit):
+            frac = _fast_fractions(m, b, c, _FAST_GRID[grid])
+            vr, vt = _shoot(m, b + 1j * _H_CS * b, c, g, frac)
+            r, dr = vt.real, vt.imag / (_H_CS * b)
+            good = np.isfinite(r) & np.isfinite(dr) & (dr > 0.0) & (b > mu)
+            step = np.where(good, r / np.where(good, dr, 1.0), 0.0)
+            bn = b - step
+            # Safeguards (real iterates only): stay inside (mu, pi/2); on the strong branch or
+            # without a finite residual move halfway back towards the Mach angle.
+            bn = np.where(bn <= mu, 0.5 * (b + mu), bn)
+            bn = np.where(bn >= top, 0.5 * (b + top), bn)
+            bn = np.where(good, bn, 0.5 * (b + mu))
+            conv = good & (np.abs(step) < tol)
+            if conv.all():
+                break
+            b = np.where(conv, b, bn)
+    return b, b - step, dr, vr.real, vr.imag / (_H_CS * b), frac, conv
+
+
 def _cone_message(m, c, g):
     cmax = max_cone_angle(m, g)
     return (
@@ -297,44 +594,16 @@ def taylor_maccoll(mach, cone_angle, gamma=1.4, tol=1e-12, maxiter=10):
     mach, cone, gamma = prep(mach, cone_angle, gamma)
     shape = mach.shape
     mach, cone, gamma = mach.ravel(), cone.ravel(), gamma.ravel()
-    m, c, g = np.real(mach), np.real(cone), np.real(gamma)
+    m, c = np.real(mach), np.real(cone)
     if np.any(m <= 1.0):
         raise ValueError(f"taylor_maccoll: freestream Mach must be > 1, got {np.min(m)}")
     if np.any(c < 0.0):
         raise ValueError("taylor_maccoll: cone half-angle must be >= 0")
     beta = np.arcsin(1.0 / mach)  # cone_angle == 0: the Mach cone
     live = np.flatnonzero(c > 0.0)
-    cplx = np.iscomplexobj(mach)
+    v_c = _v_prime(mach, gamma)
     if live.size:
-        ml, cl, gl = m[live], c[live], g[live]
-        lo, hi, ok = _bracket(ml, cl, gl)
-        if not np.all(ok):
-            i = first_index(~ok)
-            raise ShockDetachedError(_cone_message(ml[i], cl[i], gl[i]))
-        b = _illinois(ml, cl, gl, lo, hi)
-        if cplx:
-            mc, cc, gc = mach[live], cone[live], gamma[live]
-            h = 1e-7 * b
-            dr = (_residual(ml, b + h, cl, gl) - _residual(ml, b - h, cl, gl)) / (2.0 * h)
-            b = b.astype(complex)
-            for it in range(maxiter):
-                step = _residual(mc, b, cc, gc) / dr
-                b = b - step
-                if np.all(np.abs(step.imag) <= tol * np.abs(b.imag) + 1e-300):
-                    break
-                if it == maxiter - 1:
-                    raise ConvergenceError(
-                        "taylor_maccoll: complex Newton on the shock angle did not converge"
-                    )
-        beta[live] = b
-    # Surface state; for cone_angle == 0 the "surface" is the freestream behind a Mach wave.
-    v_inf = _v_prime(mach, gamma)
-    v_c = v_inf.copy()
-    if live.size:
-        _, vr_c, found, _ = _surface(mach[live], beta[live], gamma[live], 0.5 * c[live])
-        if not found.all():
-            raise ConvergenceError("taylor_maccoll: cone surface not reached")
-        v_c[live] = vr_c
+        beta[live], v_c[live] = _solve_live(mach[live], cone[live], gamma[live], tol, maxiter)
     mach_c = _mach_from_v(v_c, gamma)
     mn1 = mach * np.sin(beta)
     mach_n2, p_sh, _, _, p0r = _normal_relations(mn1, gamma)
