@@ -74,7 +74,7 @@ def cmd_run(args):
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
     tmp.chmod(0o755)
-    status, code = "ok", EXIT_OK
+    status, code, failed_point = "ok", EXIT_OK, False
     try:
         prob = build_problem(case, recorder_path=tmp / "cases.sql")
         prob.final_setup()
@@ -96,8 +96,10 @@ def cmd_run(args):
                 prob.record("final")
         except om.AnalysisError as exc:
             reason = getattr(exc, "reason", None) or str(exc)
-            status, code = f"{type(exc).__name__}: {reason}", EXIT_ANALYSIS
-        values = summary_values(prob) if code == EXIT_OK else {}
+            status, code, failed_point = f"{type(exc).__name__}: {reason}", EXIT_ANALYSIS, True
+        # After an analysis failure the model holds stale or default outputs: report none. An
+        # optimiser that stopped short still ends on a valid analysed point.
+        values = {} if failed_point else summary_values(prob)
         summary = {
             "case": case.name,
             "status": status,
