@@ -92,7 +92,9 @@ def cmd_run(args):
                     set_case_inputs(prob, case)
                     prob.run_model()
                 elif not result.success:
-                    status, code = f"optimizer did not converge: {result.message}", EXIT_ANALYSIS
+                    scipy_result = getattr(prob.driver, "_scipy_optimize_result", None)
+                    why = getattr(scipy_result, "message", None) or result.exit_status
+                    status, code = f"optimizer did not converge: {why}", EXIT_ANALYSIS
                 prob.record("final")
         except om.AnalysisError as exc:
             reason = getattr(exc, "reason", None) or str(exc)

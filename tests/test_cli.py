@@ -151,3 +151,14 @@ def test_console_script_is_installed():
         env={"PATH": str(Path(sys.executable).parent)},
     )
     assert r.returncode == 0 and "astpe run" in r.stdout
+
+
+def test_optimizer_stopping_short_exits_3_but_keeps_the_values(tmp_path):
+    text = (
+        (ROOT / "cases" / "inlet_optimize.toml").read_text().replace("maxiter = 60", "maxiter = 1")
+    )
+    out = tmp_path / "short"
+    assert main(["run", str(_write(tmp_path, text, "inlet_optimize.toml")), "--out", str(out)]) == 3
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"].startswith("optimizer did not converge")
+    assert "ke_efficiency_throat" in summary["values"]
