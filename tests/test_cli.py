@@ -73,6 +73,8 @@ def test_analysis_failure_exits_3_and_records_the_reason(tmp_path):
     assert summary["status"].startswith("InletUnstartError: ")
     assert "detached" in summary["status"]
     assert (out / "n2.html").exists() and (out / "cases.sql").exists()
+    # The plots are drawn from the case: they show where the flight point lies off design.
+    assert (out / "plots" / "inlet_off_design.png").exists()
 
 
 def test_missing_case_file_exits_2(tmp_path, capsys):

@@ -16,8 +16,28 @@ def _plt():
     return plt
 
 
-def _val(values, name):
-    return np.asarray(values[name]["value"], dtype=float)
+def _design(case, values):
+    """Inlet design and flight point that a run ended on, and its design geometry.
+
+    Taken from the run's summary values when there are any (an optimisation changes the ramps),
+    else from the case (a failed analysis has no values, but its design is valid: the case
+    loader checked it), so the plots are drawn in both cases.
+    """
+    from astpe_mdao.vehicle.inlet import inlet_geometry
+
+    inl = case.vehicle.inlet
+    d = {
+        "design_mach": inl.design_mach,
+        "ramp_angles": np.asarray(inl.ramp_angles),
+        "capture_height": inl.capture_height,
+        "mach": case.flight.mach,
+        "alpha": case.flight.alpha,
+    }
+    for k in d:
+        if k in values:
+            d[k] = np.asarray(values[k]["value"], dtype=float).reshape(np.shape(d[k]))
+    g = inlet_geometry(d["design_mach"], d["ramp_angles"], d["capture_height"], inl.gamma)
+    return d, g
 
 
 def inlet_flowpath(case, values, path):
@@ -26,18 +46,18 @@ def inlet_flowpath(case, values, path):
 
     plt = _plt()
     inl = case.vehicle.inlet
-    cx, cy = _val(values, "corner_x"), _val(values, "corner_y")
-    xl, yl = float(_val(values, "x_lip")), float(_val(values, "y_lip"))
-    xs, ys = float(_val(values, "x_shoulder")), float(_val(values, "y_shoulder"))
+    d, g = _design(case, values)
+    cx, cy = g.corner_x, g.corner_y
+    xl, yl, xs, ys = g.x_lip, g.y_lip, g.x_shoulder, g.y_shoulder
     fig, ax = plt.subplots(figsize=(9, 3.6))
     wall_x = np.r_[cx, xs, xs + 0.4 * xl]
     wall_y = np.r_[cy, ys, ys]
     ax.plot(wall_x, wall_y, "k-", lw=2, label="ramps and isolator wall")
     ax.plot([xl, xs + 0.4 * xl], [yl, yl], "k-", lw=3, label="cowl")
-    mach, alpha = case.flight.mach, case.flight.alpha
+    mach, alpha = float(d["mach"]), float(d["alpha"])
     direction = -alpha
     m = mach
-    for i, theta in enumerate(inl.ramp_angles):
+    for i, theta in enumerate(d["ramp_angles"]):
         deflection = theta + alpha if i == 0 else theta
         try:
             s = oblique_shock(m, deflection, gamma=inl.gamma)
@@ -54,7 +74,7 @@ def inlet_flowpath(case, values, path):
         )
         direction = direction + deflection
         m = s.mach2
-    if abs(mach - inl.design_mach) < 1e-9 and abs(alpha) < 1e-12:
+    if abs(mach - d["design_mach"]) < 1e-9 and abs(alpha) < 1e-12:
         ax.plot([xl, xs], [yl, ys], "b--", lw=1, label="cowl shock")
     ax.plot([xl], [yl], "ko")
     ax.set_aspect("equal")
@@ -62,7 +82,7 @@ def inlet_flowpath(case, values, path):
     ax.set_ylabel("y [m]")
     ax.set_title(
         f"{case.name}: flowpath at M = {mach:g}, alpha = {np.degrees(alpha):g} deg "
-        f"(design M = {inl.design_mach:g})"
+        f"(design M = {float(d['design_mach']):g})"
     )
     ax.legend(fontsize=8, loc="lower right")
     ax.grid(True, alpha=0.3)
@@ -78,28 +98,19 @@ def inlet_off_design(case, values, path):
     points where the inlet unstarts or the model does not apply are left out and counted.
     """
     from astpe_mdao.atmosphere import atmosphere
-    from astpe_mdao.vehicle.inlet import InletGeometry, inlet_flow
+    from astpe_mdao.vehicle.inlet import inlet_flow
 
     plt = _plt()
     inl = case.vehicle.inlet
     state = atmosphere(case.flight.altitude, **case.atmosphere_options())
-    g = InletGeometry(
-        corner_x=_val(values, "corner_x"),
-        corner_y=_val(values, "corner_y"),
-        x_lip=float(_val(values, "x_lip")),
-        y_lip=float(_val(values, "y_lip")),
-        x_shoulder=None,
-        y_shoulder=None,
-        throat_height=float(_val(values, "throat_height")),
-        ramp_lengths=None,
-    )
-    machs = np.linspace(max(1.2, 0.5 * inl.design_mach), 1.6 * inl.design_mach, 61)
+    d, g = _design(case, values)
+    dm = float(d["design_mach"])
+    m_flight = float(d["mach"])  # the sweep always includes the flight point
+    machs = np.linspace(max(1.05, min(0.5 * dm, 0.9 * m_flight)), max(1.6 * dm, 1.1 * m_flight), 61)
     rows, failed = [], 0
     for m in machs:
         try:
-            f = inlet_flow(
-                m, case.flight.alpha, state.p, state.T, inl.ramp_angles, g, gamma=inl.gamma
-            )
+            f = inlet_flow(m, d["alpha"], state.p, state.T, d["ramp_angles"], g, gamma=inl.gamma)
         except AstpeAnalysisError:
             failed += 1
             continue
@@ -130,8 +141,10 @@ def inlet_off_design(case, values, path):
             ax.legend(fontsize=8)
         else:
             ax.plot(r[:, 0], y, "-")
-        ax.axvline(inl.design_mach, color="0.5", lw=0.8, ls=":")
-        ax.axvline(case.flight.mach, color="r", lw=0.8, ls=":")
+            if label.startswith("mass capture"):
+                ax.legend(fontsize=8)
+        ax.axvline(dm, color="0.5", lw=0.8, ls=":", label="design Mach")
+        ax.axvline(float(d["mach"]), color="r", lw=0.8, ls=":", label="flight Mach")
         ax.set_ylabel(label)
         ax.grid(True, alpha=0.3)
     for ax in axes[1]:
@@ -139,7 +152,7 @@ def inlet_off_design(case, values, path):
     note = f" ({failed} of {len(machs)} points outside the model)" if failed else ""
     fig.suptitle(
         f"{case.name}: off design at {case.flight.altitude / 1e3:g} km, alpha = "
-        f"{np.degrees(case.flight.alpha):g} deg{note}",
+        f"{np.degrees(float(d['alpha'])):g} deg{note}",
         fontsize=10,
     )
     fig.tight_layout()
@@ -153,7 +166,7 @@ def write_plots(case, db_path, plots_dir, values):
 
     plots_dir = Path(plots_dir)
     written = []
-    if case.study == "inlet" and values and "corner_x" in values:
+    if case.study == "inlet":  # drawn from the case, so also when the flight point failed
         p = plots_dir / "inlet_flowpath.png"
         inlet_flowpath(case, values, p)
         written.append(p)

@@ -30,7 +30,7 @@ def variables_markdown(root=None):
             size = m["shape"][0] if len(m["shape"]) == 1 else m["shape"]
             rows.append(f"| `{m['prom_name']}` | {m['units']} | {size} | `{comp}` | {m['desc']} |")
         parts.append(
-            f'## Study `{study}` (from `cases/{fname}`)\n\n'
+            f"## Study `{study}` (from `cases/{fname}`)\n\n"
             "| name | units | size | component | meaning |\n|---|---|---|---|---|\n"
             + "\n".join(rows)
         )
