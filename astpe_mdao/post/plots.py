@@ -141,10 +141,10 @@ def inlet_off_design(case, values, path):
             ax.legend(fontsize=8)
         else:
             ax.plot(r[:, 0], y, "-")
-            if label.startswith("mass capture"):
-                ax.legend(fontsize=8)
         ax.axvline(dm, color="0.5", lw=0.8, ls=":", label="design Mach")
         ax.axvline(float(d["mach"]), color="r", lw=0.8, ls=":", label="flight Mach")
+        if label.startswith("mass capture"):
+            ax.legend(fontsize=8)
         ax.set_ylabel(label)
         ax.grid(True, alpha=0.3)
     for ax in axes[1]:
