@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import openmdao.api as om
 
-from astpe_mdao.case import INPUTS, OUTPUTS
+from astpe_mdao.case import INPUTS
 from astpe_mdao.model import build_model
 
 
@@ -123,8 +123,3 @@ def _jsonable(v):
         x = float(a.reshape(-1)[0])
         return x if math.isfinite(x) else None
     return [float(x) if math.isfinite(x) else None for x in a.reshape(-1)]
-
-
-def output_units(study):
-    """SI units of each study output that may be an objective or constraint."""
-    return {k: v[0] for k, v in OUTPUTS[study].items()}

@@ -157,7 +157,7 @@ def _surface(mach, beta, gamma, theta_end):
 _GRID = {"n1": 80, "n2": 200, "eps": 1e-3, "d1": 0.01, "p": 2.0}
 
 
-def _grid(m, beta, theta_end):
+def _grid(m, beta, theta_end, grid=None):
     """Real offsets theta_k - beta of the integration grid (k = 0 .. n1 + n2).
 
     Near the shock, a weak conical shock leaves a nearly sonic cross-flow (a^2 - V_theta^2 ~ 0,
@@ -166,11 +166,12 @@ def _grid(m, beta, theta_end):
     to ``theta_end`` have ln(theta) proportional to s^p, fine at the start and proportional to
     theta near the cone, where the cot(theta) term grows.
     """
-    n1, n2, p = _GRID["n1"], _GRID["n2"], _GRID["p"]
+    grid = _GRID if grid is None else grid
+    n1, n2, p = grid["n1"], grid["n2"], grid["p"]
     mu = np.arcsin(1.0 / m)
     span = beta - theta_end
-    eps = _GRID["eps"] * (beta - mu) + 1e-14 * beta
-    d1 = _GRID["d1"] * span
+    eps = grid["eps"] * (beta - mu) + 1e-14 * beta
+    d1 = grid["d1"] * span
     ratio = np.maximum(d1 / eps, 1.0)
     expand = (1,) * np.ndim(beta)
     near = -eps * ratio ** (np.arange(n1).reshape((n1,) + expand) / (n1 - 1))
@@ -426,21 +427,9 @@ _H_CS = 1e-30  # complex step on beta for dR/dbeta in the real Newton iterations
 def _fast_fractions(m, beta, cone, grid):
     """Real grid fractions (theta_k - beta) / (cone - beta) in [0, 1], shape (n1 + n2 + 1, n).
 
-    As ``_grid``: ``n1`` steps growing geometrically from eps (beta - mu) next to the shock (weak
-    shocks leave a nearly sonic cross-flow), then ``n2`` steps with ln(theta) proportional to s^p
-    ending exactly on the cone surface.
+    The ``_grid`` construction with the fast path's step counts, ending exactly on the cone.
     """
-    n1, n2, p = grid["n1"], grid["n2"], grid["p"]
-    mu = np.arcsin(1.0 / m)
-    span = beta - cone
-    eps = grid["eps"] * (beta - mu) + 1e-14 * beta
-    d1 = grid["d1"] * span
-    ratio = np.maximum(d1 / eps, 1.0)
-    near = eps * ratio ** (np.arange(n1)[:, None] / (n1 - 1))
-    th1 = beta - d1
-    s = (np.arange(1, n2 + 1) / n2)[:, None] ** p
-    far = beta - th1 * np.exp(np.log(cone / th1) * s)
-    return np.concatenate([np.zeros((1, len(beta))), near, far]) / span
+    return _grid(m, beta, cone, grid) / (cone - beta)
 
 
 def _dp_march(vr, vt, h, cot, k):
