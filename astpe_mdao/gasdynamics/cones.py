@@ -36,6 +36,7 @@ benchmarks/gasdynamics.py`` and single calls): one cone 9 ms real / 11 ms comple
 agree with it to 4e-10 rad, within its own discretisation error.
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -644,3 +645,140 @@ def max_cone_angle(mach, gamma=1.4):
     mu = np.arcsin(1.0 / m)
     bstar, _ = _golden_max(lambda b: _cone_of_beta(m, b, g), mu + 1e-6, 0.5 * np.pi - 1e-6, 42)
     return out(np.reshape(_cone_of_beta(mach, bstar + 0.0 * mach, gamma), shape))
+
+
+@dataclass(frozen=True)
+class ConeField:
+    """Conical (Taylor-Maccoll) flow field between the shock and the cone, on a theta grid.
+
+    ``theta`` runs from the shock angle (index 0) down to the cone angle (last index); velocity
+    components are normalised by V_max (Anderson MCF eq. 10.16); ratios are to freestream.
+    """
+
+    theta: np.ndarray
+    v_r: np.ndarray
+    v_theta: np.ndarray
+    mach: np.ndarray
+    p_ratio: np.ndarray
+    T_ratio: np.ndarray
+    rho_ratio: np.ndarray
+    cone_angle: float
+    shock_angle: float
+    p0_ratio: float
+
+
+def _march_field(vr, vt, beta, theta_c, n, nsub, k):
+    """DOP853 march of eq. 10.15 from the shock to ``theta_c`` on n uniform nodes (real floats).
+
+    Each of the n - 1 intervals takes ``nsub`` equal DOP853 steps (``_dp_march``); returns the
+    node values of V_r', V_theta' as lists.
+    """
+    vrs, vts = [vr], [vt]
+    dth = (theta_c - beta) / (n - 1)
+    h = dth / nsub
+    for i in range(n - 1):
+        th0 = beta + i * dth
+        hs = [h] * nsub
+        cots = [[1.0 / math.tan(th0 + (j + c) * h) for c in _DP_C] for j in range(nsub)]
+        vr, vt = _dp_march(vr, vt, hs, cots, k)
+        vrs.append(vr)
+        vts.append(vt)
+    return vrs, vts
+
+
+def cone_field(mach, shock_angle, gamma=1.4, n=200):
+    """Taylor-Maccoll conical flow field behind a conical shock of given angle.
+
+    The state just behind the shock follows from the oblique-shock jump (``_post_shock``, NACA
+    1135 eqs. 93-99 and 138); the Taylor-Maccoll equation (Anderson MCF eq. 10.15) is integrated
+    inwards with the DOP853 tableau of the fast path (``_dp_march``) on ``n`` equally spaced
+    nodes from the shock to the cone surface, where V_theta' = 0. The cone angle is first located
+    by the robust RK4 march (``_surface``) and then refined by Newton's method on the end node
+    of the DOP853 march (dV_theta'/dtheta from eq. 10.15), so that V_theta' on the last node
+    vanishes to rounding. At least 64 DOP853 steps are taken in total (``nsub`` steps per
+    interval for small ``n``). Between shock and cone the flow is isentropic (Taylor & Maccoll
+    1933): T/T_inf = (T0/T)(M_inf) / (T0/T)(M), p/p_inf = (p02/p01) (T/T_inf)^(g/(g-1)) (NACA
+    1135 eqs. 43-44 with the total-pressure ratio of eq. 99), rho/rho_inf = (p/p_inf)/(T/T_inf).
+
+    Real-valued only (a design-time tool, e.g. for osculating-cone waveriders); use
+    :func:`taylor_maccoll` where complex-step derivatives are needed.
+
+    Parameters
+    ----------
+    mach : float
+        Freestream Mach number (> 1).
+    shock_angle : float
+        Conical shock half-angle beta in radians, mach_angle(mach) < beta < pi/2.
+    gamma : float, optional
+        Ratio of specific heats (> 1).
+    n : int, optional
+        Number of theta nodes (>= 2), shock first, cone last.
+
+    Returns
+    -------
+    ConeField
+        ``theta``, ``v_r``, ``v_theta`` (over V_max), ``mach``, ``p_ratio``, ``T_ratio``,
+        ``rho_ratio`` (arrays of length n), scalars ``cone_angle``, ``shock_angle`` and the shock
+        total-pressure ratio ``p0_ratio``.
+
+    Raises
+    ------
+    ValueError
+        For non-scalar or complex arguments, Mach <= 1, gamma <= 1, n < 2 or a shock angle outside
+        (mach_angle, pi/2).
+    ConvergenceError
+        If the cone surface is not found.
+    """
+    for name, v in (("mach", mach), ("shock_angle", shock_angle), ("gamma", gamma)):
+        if np.ndim(v) != 0 or np.iscomplexobj(v):
+            raise ValueError(f"cone_field: {name} must be a real scalar, got {v!r}")
+    if int(n) != n or n < 2:
+        raise ValueError(f"cone_field: n must be an integer >= 2, got {n!r}")
+    m, b, g, n = float(mach), float(shock_angle), float(gamma), int(n)
+    if not m > 1.0:
+        raise ValueError(f"cone_field: freestream Mach must be > 1, got {m}")
+    if not g > 1.0:
+        raise ValueError(f"cone_field: gamma must be > 1, got {g}")
+    mu = math.asin(1.0 / m)
+    if not mu < b < 0.5 * math.pi:
+        raise ValueError(
+            f"cone_field: shock angle {b} rad must lie between the Mach angle {mu} rad and pi/2"
+        )
+    with np.errstate(all="ignore"):
+        vr0, vt0 = (float(v) for v in _post_shock(m, b, g))
+        th_c, _, found, _ = _surface(
+            np.array([m]), np.array([b]), np.array([g]), np.array([0.02 * b])
+        )
+    if not found[0]:
+        raise ConvergenceError(f"cone_field: cone surface not found (Mach {m}, beta {b} rad)")
+    th_c = float(th_c[0])
+    k = 0.5 * (g - 1.0)
+    nsub = max(1, math.ceil(64 / (n - 1)))
+    for _ in range(8):
+        vrs, vts = _march_field(vr0, vt0, b, th_c, n, nsub, k)
+        dvt = float(_rhs(th_c, vrs[-1], vts[-1], g)[1])
+        step = vts[-1] / dvt
+        th_c -= step
+        if abs(step) < 1e-15:
+            break
+    else:
+        raise ConvergenceError(f"cone_field: cone-angle Newton did not converge (Mach {m})")
+    vrs, vts = _march_field(vr0, vt0, b, th_c, n, nsub, k)
+    theta = np.linspace(b, th_c, n)
+    vr, vt = np.array(vrs), np.array(vts)
+    mach_f = _mach_from_v(np.sqrt(vr * vr + vt * vt), g)
+    p0r = float(_normal_relations(m * math.sin(b), g)[4])
+    t_ratio = _t0_t(m, g) / _t0_t(mach_f, g)
+    p_ratio = p0r * t_ratio ** (g / (g - 1.0))
+    return ConeField(
+        theta=theta,
+        v_r=vr,
+        v_theta=vt,
+        mach=mach_f,
+        p_ratio=p_ratio,
+        T_ratio=t_ratio,
+        rho_ratio=p_ratio / t_ratio,
+        cone_angle=th_c,
+        shock_angle=b,
+        p0_ratio=p0r,
+    )
