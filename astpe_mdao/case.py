@@ -23,7 +23,7 @@ from typing import Any
 
 from openmdao.utils.units import convert_units, is_compatible, valid_units
 
-STUDIES = ("inlet",)
+STUDIES = ("inlet", "sem_aero")
 DRIVERS = ("none", "doe", "optimize")
 OPTIMIZERS = ("SLSQP", "COBYLA", "trust-constr")
 _REQUIRED = object()
@@ -116,6 +116,87 @@ def _q(doc, units, default=_REQUIRED, lo=None, hi=None, shown=None, **kw):
 
 DEG = math.pi / 180.0
 
+#: SEM (study sem_aero) case keys: section -> key -> (SEMParams field, default, shown units).
+#: Bounds and meanings come from astpe_mdao.vehicle.geometry.BOUNDS (one source of truth).
+SEM_KEYS = {
+    "forebody": {
+        "length": ("forebody_length", _REQUIRED, None),
+        "span": ("span", _REQUIRED, None),
+        "inner_span": ("inner_span", _REQUIRED, None),
+        "planform_exponent": ("planform_exponent", 0.5, None),
+        "wedge_exponent": ("wedge_exponent", 0.5, None),
+        "wedge_angle": ("wedge_angle", _REQUIRED, "deg"),
+    },
+    "engine": {
+        "design_mach": ("design_mach", _REQUIRED, None),
+        "ramp_angles": ("ramp_angles", _REQUIRED, "deg"),
+        "isolator_length": ("isolator_length", _REQUIRED, None),
+        "combustor_constant_length": ("combustor_constant_length", _REQUIRED, None),
+        "combustor_expanding_length": ("combustor_expanding_length", _REQUIRED, None),
+        "combustor_area_ratio": ("combustor_area_ratio", _REQUIRED, None),
+        "nozzle_length": ("nozzle_length", _REQUIRED, None),
+        "nozzle_ramp_angle": ("nozzle_ramp_angle", _REQUIRED, "deg"),
+        "cowl_extension": ("cowl_extension", 0.0, None),
+        "cowl_thickness": ("cowl_thickness", 0.01, None),
+    },
+    "upper": {
+        "height": ("upper_height", _REQUIRED, None),
+        "nose_exponent": ("upper_nose_exponent", 2.0, None),
+        "boattail_start": ("boattail_start", _REQUIRED, None),
+        "base_height": ("base_height", _REQUIRED, None),
+    },
+    "control": {
+        "chord": ("flap_chord", _REQUIRED, None),
+        "span": ("flap_span", _REQUIRED, None),
+    },
+}
+
+#: Which vehicle sections each study reads; the others must be absent.
+STUDY_VEHICLE = {
+    "inlet": ("inlet",),
+    "sem_aero": ("forebody", "engine", "upper", "control", "aero"),
+}
+
+
+def _sem_schema():
+    from astpe_mdao.vehicle.geometry import BOUNDS
+
+    out = {}
+    for sec, keys in SEM_KEYS.items():
+        out[sec] = {}
+        for key, (name, default, shown) in keys.items():
+            lo, hi, units, desc = BOUNDS[name]
+            units = "" if units == "unitless" else units
+            doc = desc[0].upper() + desc[1:] + "."
+            arr = {"array": True, "max_len": 6} if name == "ramp_angles" else {}
+            out[sec][key] = _q(doc, units, default, lo, hi, shown=shown, **arr)
+    out["engine"]["gamma"] = Field(
+        "float", "Ratio of specific heats of the air.", 1.4, lo=1.0, hi=1.67, lo_open=True
+    )
+    out["aero"] = {
+        "wall_temperature": _q(
+            "Wall temperature for skin friction and heating.", "K", 300.0, 100.0, 4000.0
+        ),
+        "transition_re_theta": Field(
+            "float",
+            "Transition criterion Re_theta / M_e (laminar below, turbulent above).",
+            250.0,
+            lo=1.0,
+            hi=1.0e5,
+        ),
+        "structural_nodes": Field(
+            "int", "Structural nodes (line loads, section properties).", 21, lo=3, hi=201
+        ),
+        "moment_reference": _q(
+            "Moment reference point x (from the nose); default: the volume centroid.",
+            "m",
+            None,
+            0.0,
+            1000.0,
+        ),
+    }
+    return out
+
 #: The schema: section -> key -> Field (or nested section). Defaults are documented values.
 SCHEMA = {
     "case": {
@@ -127,6 +208,14 @@ SCHEMA = {
         "mach": _q("Freestream Mach number.", "", _REQUIRED, 1.0, 30.0, lo_open=True),
         "altitude": _q("Geometric altitude.", "m", _REQUIRED, -5000.0, 1.0e6, shown="km"),
         "alpha": _q("Angle of attack (nose up).", "rad", 0.0, -30 * DEG, 30 * DEG, shown="deg"),
+        "delta": _q(
+            "Control-surface deflection, trailing edge down (study sem_aero).",
+            "rad",
+            0.0,
+            -30 * DEG,
+            30 * DEG,
+            shown="deg",
+        ),
     },
     "atmosphere": {
         "f107": Field(
@@ -171,6 +260,7 @@ SCHEMA = {
                 "float", "Ratio of specific heats of the air.", 1.4, lo=1.0, hi=1.67, lo_open=True
             ),
         },
+        **_sem_schema(),
     },
     "driver": {
         "type": Field(
@@ -223,6 +313,18 @@ INPUTS = {
     },
 }
 
+INPUTS["sem_aero"] = {
+    "mach": ("flight.mach", SCHEMA["flight"]["mach"]),
+    "altitude": ("flight.altitude", SCHEMA["flight"]["altitude"]),
+    "alpha": ("flight.alpha", SCHEMA["flight"]["alpha"]),
+    "delta": ("flight.delta", SCHEMA["flight"]["delta"]),
+    **{
+        name: (f"vehicle.{sec}.{key}", SCHEMA["vehicle"][sec][key])
+        for sec, keys in SEM_KEYS.items()
+        for key, (name, _, _) in keys.items()
+    },
+}
+
 #: Outputs a study may use as objective or constraint: name -> SI units (and docs).
 OUTPUTS = {
     "inlet": {
@@ -241,6 +343,25 @@ OUTPUTS = {
         "throat_height": ("m", "isolator-entrance height"),
         "internal_contraction": ("", "cowl-plane over isolator-entrance height"),
         "kantrowitz_margin": ("", "Kantrowitz limit over internal contraction, minus 1"),
+    },
+    "sem_aero": {
+        "F_x": ("N", "body-axis force, forward"),
+        "F_z": ("N", "body-axis force, down"),
+        "M_y": ("N*m", "pitching moment, nose up, about the moment reference point"),
+        "lift": ("N", "lift"),
+        "drag": ("N", "drag"),
+        "C_L": ("", "lift coefficient on the planform area"),
+        "C_D": ("", "drag coefficient on the planform area"),
+        "C_M": ("", "pitching-moment coefficient (planform area, body length)"),
+        "L_over_D": ("", "lift-to-drag ratio"),
+        "hinge_moment": ("N*m", "control-surface hinge moment, trailing edge up"),
+        "dF_z": ("N", "body-axis normal-force increment of the control deflection"),
+        "dM_y": ("N*m", "pitching-moment increment of the control deflection"),
+        "volume": ("m**3", "vehicle volume"),
+        "wetted_area": ("m**2", "wetted area"),
+        "planform_area": ("m**2", "planform (reference) area"),
+        "capture_height": ("m", "inlet capture height"),
+        "length": ("m", "vehicle length"),
     },
 }
 
@@ -353,6 +474,8 @@ class _Loader:
                 out[k] = self.value(full, raw[k], spec)
             elif spec.default is _REQUIRED:
                 raise self.err(full, None, f"is required: {spec.describe_bounds()}")
+            elif spec.default is None:
+                out[k] = None
             else:
                 out[k] = (
                     self.value(full, spec.default, spec) if spec.kind != "str" else spec.default
@@ -446,7 +569,21 @@ def loads_case(text, path="<string>"):
     except (ValueError, RecursionError) as exc:  # e.g. deeply nested arrays
         raise CaseError(path, "", None, f"invalid TOML: {exc}") from None
     ld = _Loader(path)
-    data = ld.section("", raw, SCHEMA, extra=())
+    case_sec = ld.section("case", raw.get("case", {}), SCHEMA["case"])
+    used = STUDY_VEHICLE[case_sec["study"]]
+    veh = raw.get("vehicle", {})
+    if isinstance(veh, dict):
+        for k in veh:
+            if k in SCHEMA["vehicle"] and k not in used:
+                raise ld.err(
+                    f"vehicle.{k}",
+                    None,
+                    f"section not used by study '{case_sec['study']}' "
+                    f"(it reads: {', '.join('vehicle.' + u for u in used)})",
+                )
+    schema = dict(SCHEMA)
+    schema["vehicle"] = {k: v for k, v in SCHEMA["vehicle"].items() if k in used}
+    data = ld.section("", raw, schema, extra=())
     data["driver"].update(_driver_tables(ld, raw.get("driver", {}), data))
     if not data["case"]["name"]:
         data["case"]["name"] = Path(str(path)).stem if path != "<string>" else "case"
@@ -562,8 +699,42 @@ def _driver_tables(ld, raw, data):
     return out
 
 
+def sem_params(vehicle):
+    """:class:`~astpe_mdao.vehicle.geometry.SEMParams` from a validated ``vehicle`` dict."""
+    import numpy as np
+
+    from astpe_mdao.vehicle.geometry import SEMParams
+
+    kw = {}
+    for sec, keys in SEM_KEYS.items():
+        for key, (name, _, _) in keys.items():
+            v = vehicle[sec][key]
+            kw[name] = np.array(v, dtype=float) if isinstance(v, list) else v
+    return SEMParams(**kw)
+
+
+def _sem_key(name):
+    for sec, keys in SEM_KEYS.items():
+        for key, (field_name, _, _) in keys.items():
+            if field_name == name:
+                return f"vehicle.{sec}.{key}"
+    return "vehicle"
+
+
 def _check_study(ld, data):
     """Feasibility checks that need a (cheap) model evaluation before anything is run."""
+    if data["case"]["study"] == "sem_aero":
+        from astpe_mdao.errors import AstpeAnalysisError
+        from astpe_mdao.vehicle.geometry import build_geometry
+
+        try:
+            build_geometry(sem_params(data["vehicle"]), gamma=data["vehicle"]["engine"]["gamma"])
+        except ValueError as exc:
+            name = str(exc).split(" ", 1)[0]
+            raise ld.err(_sem_key(name), None, f"geometry: {exc}") from None
+        except AstpeAnalysisError as exc:
+            raise ld.err("vehicle", None, f"infeasible SEM geometry: {exc.reason}") from None
+        return
     if data["case"]["study"] == "inlet":
         from astpe_mdao.errors import AstpeAnalysisError
         from astpe_mdao.vehicle.inlet import inlet_geometry
@@ -593,6 +764,8 @@ def schema_markdown():
             d = (
                 "required"
                 if spec.default is _REQUIRED
+                else "see meaning"
+                if spec.default is None
                 else (
                     f"`{spec.default!r}`"
                     if not isinstance(spec.default, float) or not spec.units
@@ -617,5 +790,31 @@ def schema_markdown():
     return "\n".join(lines)
 
 
-if __name__ == "__main__":  # python -m astpe_mdao.case  -> the key tables of docs/case-files.md
+def studies_markdown():
+    """Markdown tables of each study's inputs (DOE factors, design variables) and outputs
+    (objectives, constraints)."""
+    lines = []
+    for study in STUDIES:
+        lines += [
+            f"\n### Study inputs (DOE factors and design variables) of the `{study}` study\n",
+            "| name | case key |",
+            "|---|---|",
+        ]
+        lines += [f"| `{n}` | `{key}` |" for n, (key, _) in INPUTS[study].items()]
+        arrays = [n for n, (_, f) in INPUTS[study].items() if f.array]
+        if arrays:
+            names = ", ".join(f"`{a}`" for a in arrays)
+            lines.append(f"\nArray inputs ({names}) can be design variables but not DOE factors.")
+        lines += [
+            f"\n### Study outputs (objectives and constraints) of the `{study}` study\n",
+            "| name | SI units | meaning |",
+            "|---|---|---|",
+        ]
+        lines += [f"| `{n}` | {u or '-'} | {d} |" for n, (u, d) in OUTPUTS[study].items()]
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":  # python -m astpe_mdao.case  -> the generated tables of case-files.md
     print(schema_markdown())
+    print("\n<!-- studies -->")
+    print(studies_markdown())

@@ -10,6 +10,8 @@ import openmdao.api as om
 
 from astpe_mdao.components.atmosphere import Atmosphere
 from astpe_mdao.components.inlet import Inlet
+from astpe_mdao.components.ucda import UCDA
+from astpe_mdao.vehicle.geometry import BOUNDS, SEMParams
 
 
 class InletStudy(om.Group):
@@ -55,8 +57,58 @@ class InletStudy(om.Group):
         self.add_subsystem("inlet", Inlet(n_ramps=n, gamma=float(inl.gamma)), promotes=["*"])
 
 
+class SEMAeroStudy(om.Group):
+    """Atmosphere -> UCDA geometry and external aerodynamics of the SEM (study ``sem_aero``)."""
+
+    def initialize(self):
+        self.options.declare("case", desc="validated astpe_mdao.case.Case", recordable=False)
+
+    def setup(self):
+        from astpe_mdao.case import sem_params
+
+        case = self.options["case"]
+        params = sem_params(case.data["vehicle"])
+        aero = case.vehicle.aero
+        design = om.IndepVarComp()
+        design.add_output("mach", case.flight.mach, units="unitless", desc="freestream Mach number")
+        design.add_output("altitude", case.flight.altitude, units="m", desc="geometric altitude")
+        design.add_output("alpha", case.flight.alpha, units="rad", desc="angle of attack")
+        design.add_output(
+            "delta", case.flight.delta, units="rad", desc="control deflection (trailing edge down)"
+        )
+        for name in SEMParams.names():
+            _, _, units, desc = BOUNDS[name]
+            design.add_output(name, getattr(params, name), units=units, desc=desc)
+        if aero.moment_reference is not None:
+            design.add_output(
+                "x_mrp", aero.moment_reference, units="m", desc="moment reference point"
+            )
+        self.add_subsystem("design", design, promotes=["*"])
+        self.add_subsystem(
+            "atmosphere",
+            Atmosphere(num_nodes=1, **case.atmosphere_options()),
+            promotes_inputs=["altitude"],
+            promotes_outputs=["p_inf", "T_inf", "rho_inf", "a_inf", "mu_inf"],
+        )
+        self.add_subsystem(
+            "ucda",
+            UCDA(
+                n_ramps=len(params.ramp_angles),
+                n_nodes=aero.structural_nodes,
+                gamma=float(case.vehicle.engine.gamma),
+                T_wall=float(aero.wall_temperature),
+                transition=float(aero.transition_re_theta),
+            ),
+            promotes=["*"],
+        )
+        if aero.moment_reference is None:
+            self.connect("x_centroid", "x_mrp")
+
+
 def build_model(case):
     """The model group for ``case.study``."""
     if case.study == "inlet":
         return InletStudy(case=case)
+    if case.study == "sem_aero":
+        return SEMAeroStudy(case=case)
     raise ValueError(f"unknown study {case.study!r}")  # unreachable: the case loader checks it

@@ -9,7 +9,14 @@ import tomli_w
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from astpe_mdao.case import SCHEMA, CaseError, load_case, loads_case, schema_markdown
+from astpe_mdao.case import (
+    SCHEMA,
+    CaseError,
+    load_case,
+    loads_case,
+    schema_markdown,
+    studies_markdown,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 CASES = sorted((ROOT / "cases").glob("*.toml"))
@@ -29,7 +36,35 @@ def _err(text, path="bad.toml"):
 def test_every_shipped_case_loads(path):
     case = load_case(path)
     assert case.name == path.stem
-    assert case.study == "inlet"
+    assert case.study in ("inlet", "sem_aero")
+
+
+SEM = (ROOT / "cases" / "sem_aero.toml").read_text()
+
+
+@pytest.mark.parametrize(
+    "old, new, key, text",
+    [
+        ('wedge_angle = "6 deg"', 'wedge_angle = "40 deg"', "vehicle.forebody.wedge_angle", "<="),
+        ('span = "0.2 m"', 'span = "0.3 m"', "vehicle", "flap_span"),
+        ('nozzle_ramp_angle = "12 deg"', 'nozzle_ramp_angle = "34 deg"', "vehicle", "thickness"),
+        (
+            'ramp_angles = ["5 deg", "5 deg"]',
+            'ramp_angles = ["5 deg", "20 deg", "20 deg"]',
+            "vehicle",
+            "detached",
+        ),
+        ("[vehicle.control]", "[vehicle.inlet]\ndesign_mach = 7.0\n[vehicle.control]",
+         "vehicle.inlet", "not used by study 'sem_aero'"),
+    ],
+)
+def test_sem_case_errors_name_the_key(old, new, key, text):
+    assert old in SEM
+    with pytest.raises(CaseError) as err:
+        loads_case(SEM.replace(old, new, 1), "sem.toml")
+    assert err.value.key == key
+    assert text in str(err.value)
+    assert str(err.value).startswith("sem.toml: ")
 
 
 def test_units_are_converted_to_si():
@@ -154,6 +189,7 @@ def test_docs_have_the_generated_key_tables():
     """docs/case-files.md embeds schema_markdown(); regenerate it when the schema changes."""
     doc = (ROOT / "docs" / "case-files.md").read_text()
     assert schema_markdown().strip() in doc
+    assert studies_markdown().strip() in doc
 
 
 # --- property-based: any document either loads or raises CaseError -------------------------
@@ -291,7 +327,7 @@ def test_mutated_valid_cases_load_or_raise_case_error(mutations):
     except CaseError as e:
         assert re.match(r"mutant\.toml: ", str(e))
     else:
-        assert case.study == "inlet"
+        assert case.study in ("inlet", "sem_aero")
 
 
 @settings(max_examples=300, deadline=None)

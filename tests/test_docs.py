@@ -3,6 +3,8 @@
 import re
 from pathlib import Path
 
+import pytest
+
 from astpe_mdao.case import load_case
 from astpe_mdao.post.variables import variables_markdown
 from astpe_mdao.problem import build_problem
@@ -16,8 +18,9 @@ def test_variables_doc_is_the_generated_table():
     assert variables_markdown(ROOT) in doc
 
 
-def test_every_variable_has_units_and_a_description():
-    prob = build_problem(load_case(ROOT / "cases" / "inlet_mach7.toml"), name="docs_units")
+@pytest.mark.parametrize("case", ["inlet_mach7.toml", "sem_aero.toml"])
+def test_every_variable_has_units_and_a_description(case):
+    prob = build_problem(load_case(ROOT / "cases" / case), name=f"docs_units_{case[:-5]}")
     prob.final_setup()
     for io in ("input", "output"):
         for name, meta in prob.model.get_io_metadata(

@@ -173,6 +173,18 @@ def write_plots(case, db_path, plots_dir, values):
         p = plots_dir / "inlet_off_design.png"
         inlet_off_design(case, values, p)
         written.append(p)
+    if case.study == "sem_aero":
+        from astpe_mdao.post.sem_plots import sem_planform, surface_pressure
+
+        p = plots_dir / "sem_planform.png"
+        sem_planform(case, values, p)
+        written.append(p)
+        p = plots_dir / "surface_pressure.png"
+        try:
+            surface_pressure(case, values, p)
+            written.append(p)
+        except AstpeAnalysisError:
+            pass  # the flight point itself failed; its reason is in the summary
     if case.driver.type != "none" and Path(db_path).exists():
         import openmdao.api as om
 

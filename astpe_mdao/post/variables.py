@@ -5,7 +5,7 @@
 
 from pathlib import Path
 
-CASES = {"inlet": "inlet_mach7.toml"}
+CASES = {"inlet": "inlet_mach7.toml", "sem_aero": "sem_aero.toml"}
 
 
 def variables_markdown(root=None):

@@ -1,0 +1,236 @@
+"""OpenMDAO components of UCDA's vehicle geometry and external aerodynamics.
+
+Physics in :mod:`astpe_mdao.vehicle.geometry` and :mod:`astpe_mdao.vehicle.aero`. Both components
+take the SEM's geometric design variables (one input per :class:`SEMParams` field, with the units
+of :data:`astpe_mdao.vehicle.geometry.BOUNDS`) and build the geometry inside ``compute``, so that
+their complex-step partials run through the whole chain (DESIGN.md section 4).
+"""
+
+import numpy as np
+import openmdao.api as om
+
+from astpe_mdao.vehicle.aero import Discretisation, external_aero
+from astpe_mdao.vehicle.geometry import BOUNDS, SEMParams, build_geometry
+
+#: SEM outputs of the geometry component: name -> (units, desc).
+_GEOM_OUTPUTS = {
+    "volume": ("m**3", "vehicle volume"),
+    "wetted_area": ("m**2", "wetted area of the outer mold line (base excluded)"),
+    "planform_area": ("m**2", "planform area (the aerodynamic reference area)"),
+    "base_area": ("m**2", "tail base area"),
+    "length": ("m", "vehicle length (reference length)"),
+    "x_centroid": ("m", "volume centroid from the nose"),
+    "capture_height": ("m", "inlet capture height (cowl lip below the nose)"),
+    "throat_height": ("m", "isolator-entrance height"),
+}
+_SECTION_OUTPUTS = {
+    "section_width": ("m", "cross-section width at the structural nodes"),
+    "section_height": ("m", "cross-section keel height at the structural nodes"),
+    "section_perimeter": ("m", "cross-section perimeter at the structural nodes"),
+    "section_area": ("m**2", "cross-section enclosed area at the structural nodes"),
+}
+
+#: Scalar outputs of the external-aero component: name -> (AeroResult attribute, units, desc).
+_AERO_SCALARS = {
+    "F_x": ("F_x", "N", "body-axis aerodynamic force, forward"),
+    "F_z": ("F_z", "N", "body-axis aerodynamic force, down"),
+    "M_y": ("M_y", "N*m", "pitching moment, nose up, about the moment reference point"),
+    "lift": ("lift", "N", "lift (wind axes)"),
+    "drag": ("drag", "N", "drag (wind axes)"),
+    "C_L": ("C_L", "unitless", "lift coefficient on the planform area"),
+    "C_D": ("C_D", "unitless", "drag coefficient on the planform area"),
+    "C_M": ("C_M", "unitless", "pitching-moment coefficient (planform area, body length)"),
+    "hinge_moment": ("hinge_moment", "N*m", "control-surface hinge moment, trailing edge up"),
+    "dF_x": ("dF_x", "N", "axial-force increment of the control deflection (forward)"),
+    "dF_z": ("dF_z", "N", "normal-force increment of the control deflection (down)"),
+    "dM_y": ("dM_y", "N*m", "pitching-moment increment of the control deflection"),
+}
+#: Surface outputs (flattened over the panels): name -> (AeroResult attribute, units, desc).
+_AERO_SURFACE = {
+    "p_e": ("p", "Pa", "boundary-layer edge (surface) static pressure at each panel"),
+    "T_e": ("T", "K", "edge static temperature at each panel"),
+    "M_e": ("mach", "unitless", "edge Mach number at each panel"),
+    "rho_e": ("rho", "kg/m**3", "edge density at each panel"),
+    "u_e": ("u", "m/s", "edge velocity at each panel"),
+    "tau_w": ("tau_w", "Pa", "wall shear stress at each panel"),
+    "q_w": ("q_w", "W/m**2", "convective heat flux into the wall at each panel"),
+}
+
+
+def add_sem_inputs(comp, n_ramps):
+    """Declare one input per SEM design variable on ``comp`` (defaults: mid-range)."""
+    for name in SEMParams.names():
+        lo, hi, units, desc = BOUNDS[name]
+        if name == "ramp_angles":
+            comp.add_input(name, np.full(n_ramps, np.radians(4.0)), units=units, desc=desc)
+        else:
+            comp.add_input(name, 0.5 * (lo + hi), units=units, desc=desc)
+
+
+def sem_from_inputs(inputs):
+    """:class:`SEMParams` from the component inputs (scalars unwrapped)."""
+    kw = {}
+    for name in SEMParams.names():
+        v = inputs[name]
+        kw[name] = v if name == "ramp_angles" else v[0]
+    return SEMParams(**kw)
+
+
+class SEMGeometryComp(om.ExplicitComponent):
+    """SEM geometry: volume, areas, reference quantities and the section properties for SMB."""
+
+    def initialize(self):
+        self.options.declare("n_ramps", types=int, default=2, lower=1, desc="inlet ramps")
+        self.options.declare("n_nodes", types=int, default=21, lower=3, desc="structural nodes")
+        self.options.declare("gamma", types=float, default=1.4, desc="ratio of specific heats")
+
+    def setup(self):
+        add_sem_inputs(self, self.options["n_ramps"])
+        for name, (units, desc) in _GEOM_OUTPUTS.items():
+            self.add_output(name, 1.0, units=units, desc=desc)
+        n = self.options["n_nodes"]
+        self.add_output("x_nodes", np.linspace(0.0, 1.0, n), units="m", desc="structural nodes")
+        for name, (units, desc) in _SECTION_OUTPUTS.items():
+            self.add_output(name, np.ones(n), units=units, desc=desc)
+        self.declare_partials("*", "*", method="cs")
+
+    def compute(self, inputs, outputs):
+        from astpe_mdao.vehicle.geometry import body_properties
+
+        g = build_geometry(sem_from_inputs(inputs), gamma=self.options["gamma"])
+        props = body_properties(g)
+        for name in ("volume", "wetted_area", "planform_area", "base_area"):
+            outputs[name] = props[name]
+        outputs["length"] = g.length
+        outputs["x_centroid"] = props["x_centroid"]
+        outputs["capture_height"] = g.capture_height
+        outputs["throat_height"] = g.throat_height
+        x = g.length * np.linspace(0.0, 1.0, self.options["n_nodes"])
+        outputs["x_nodes"] = x
+        xs = x.copy()
+        # The nose section has zero size; evaluate just behind it (and just ahead of the tail).
+        xs[0] = x[1] * 1e-6
+        xs[-1] = x[-1] * (1.0 - 1e-9)
+        sec = g.section(xs)
+        outputs["section_width"] = sec["width"]
+        outputs["section_height"] = sec["height"]
+        outputs["section_perimeter"] = sec["perimeter"]
+        outputs["section_area"] = sec["area"]
+
+
+class ExternalAeroComp(om.ExplicitComponent):
+    """UCDA external aerodynamics: modified shock-expansion surface flow, Eckert friction and
+    heating, forces, moments, control-surface loads, line loads and generalised forces."""
+
+    def initialize(self):
+        self.options.declare("n_ramps", types=int, default=2, lower=1, desc="inlet ramps")
+        self.options.declare("n_nodes", types=int, default=21, lower=3, desc="structural nodes")
+        self.options.declare("n_modes", types=int, default=0, lower=0, desc="elastic modes")
+        self.options.declare("gamma", types=float, default=1.4, desc="ratio of specific heats")
+        self.options.declare("T_wall", types=float, default=300.0, desc="wall temperature, K")
+        self.options.declare(
+            "transition", types=float, default=250.0, desc="transition Re_theta/M_e"
+        )
+        self.options.declare(
+            "disc", types=Discretisation, default=Discretisation(), desc="panel counts"
+        )
+
+    def setup(self):
+        o = self.options
+        add_sem_inputs(self, o["n_ramps"])
+        self.add_input("mach", 7.0, units="unitless", desc="freestream Mach number")
+        self.add_input("alpha", 0.0, units="rad", desc="angle of attack (nose up)")
+        self.add_input("delta", 0.0, units="rad", desc="control deflection (trailing edge down)")
+        self.add_input("p_inf", 1.0e3, units="Pa", desc="freestream static pressure")
+        self.add_input("T_inf", 220.0, units="K", desc="freestream static temperature")
+        self.add_input("x_mrp", 1.0, units="m", desc="moment reference point, from the nose")
+        n, m = o["n_nodes"], o["n_modes"]
+        if m:
+            self.add_input("eta", np.zeros(m), units="unitless", desc="generalised coordinates")
+            self.add_input(
+                "mode_shape",
+                np.zeros((m, n)),
+                units="m",
+                desc="vertical deflection (up) of each mode at the structural nodes",
+            )
+        for name, (_, units, desc) in _AERO_SCALARS.items():
+            self.add_output(name, 0.0, units=units, desc=desc)
+        self.add_output("L_over_D", 0.0, units="unitless", desc="lift-to-drag ratio")
+        self.add_output(
+            "line_load", np.zeros(n), units="N/m", desc="normal load per length, up, at the nodes"
+        )
+        if m:
+            self.add_output(
+                "Q_eta", np.zeros(m), units="N*m", desc="generalised aerodynamic forces"
+            )
+        npan = self._n_panels()
+        self.add_output("x_surface", np.zeros(npan), units="m", desc="panel centroid x")
+        self.add_output("z_surface", np.zeros(npan), units="m", desc="panel centroid z (up)")
+        for name, (_, units, desc) in _AERO_SURFACE.items():
+            self.add_output(name, np.zeros(npan), units=units, desc=desc)
+        self.declare_partials("*", "*", method="cs")
+
+    def _n_panels(self):
+        d = self.options["disc"]
+        from astpe_mdao.vehicle.aero import N_INNER
+
+        strips = N_INNER + d.outer_strips + d.upper_strips
+        return strips * d.n_points(self.options["n_ramps"])
+
+    def compute(self, inputs, outputs):
+        o = self.options
+        g = build_geometry(sem_from_inputs(inputs), gamma=o["gamma"])
+        kw = {}
+        if o["n_modes"]:
+            kw = {"eta": inputs["eta"], "mode_shape": inputs["mode_shape"]}
+        r = external_aero(
+            g,
+            inputs["mach"][0],
+            inputs["alpha"][0],
+            inputs["delta"][0],
+            inputs["p_inf"][0],
+            inputs["T_inf"][0],
+            x_ref=inputs["x_mrp"][0],
+            n_nodes=o["n_nodes"],
+            T_wall=o["T_wall"],
+            gamma=o["gamma"],
+            transition=o["transition"],
+            disc=o["disc"],
+            **kw,
+        )
+        for name, (attr, _, _) in _AERO_SCALARS.items():
+            outputs[name] = getattr(r, attr)
+        outputs["L_over_D"] = r.lift / r.drag
+        outputs["line_load"] = r.line_load
+        if o["n_modes"]:
+            outputs["Q_eta"] = r.Q_eta
+        outputs["x_surface"] = r.panels.centroid[0].ravel()
+        outputs["z_surface"] = r.panels.centroid[2].ravel()
+        for name, (attr, _, _) in _AERO_SURFACE.items():
+            outputs[name] = getattr(r, attr).ravel()
+
+
+class UCDA(om.Group):
+    """UCDA vehicle block (the N2 name ``ucda``): geometry and external aerodynamics."""
+
+    def initialize(self):
+        self.options.declare("n_ramps", types=int, default=2, lower=1, desc="inlet ramps")
+        self.options.declare("n_nodes", types=int, default=21, lower=3, desc="structural nodes")
+        self.options.declare("n_modes", types=int, default=0, lower=0, desc="elastic modes")
+        self.options.declare("gamma", types=float, default=1.4, desc="ratio of specific heats")
+        self.options.declare("T_wall", types=float, default=300.0, desc="wall temperature, K")
+        self.options.declare(
+            "transition", types=float, default=250.0, desc="transition Re_theta/M_e"
+        )
+
+    def setup(self):
+        o = self.options
+        common = {"n_ramps": o["n_ramps"], "n_nodes": o["n_nodes"], "gamma": o["gamma"]}
+        self.add_subsystem("geometry", SEMGeometryComp(**common), promotes=["*"])
+        self.add_subsystem(
+            "aero",
+            ExternalAeroComp(
+                **common, n_modes=o["n_modes"], T_wall=o["T_wall"], transition=o["transition"]
+            ),
+            promotes=["*"],
+        )
