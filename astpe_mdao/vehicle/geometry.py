@@ -35,6 +35,7 @@ Invalid parameter values raise ``ValueError``; a geometry that self-intersects o
 thickness raises :class:`~astpe_mdao.errors.GeometryError` (an OpenMDAO ``AnalysisError``).
 """
 
+import dataclasses
 from dataclasses import dataclass, fields
 
 import numpy as np
@@ -349,6 +350,43 @@ def _check_bounds(p):
             )
 
 
+def forebody_inlet(design_mach, wedge_angle, ramp_angles, forebody_length, gamma=1.4):
+    """Shock-on-lip inlet whose first ramp is a forebody wedge of length ``forebody_length``.
+
+    The forebody's two-dimensional centre flow (the flat strip of a variable wedge-angle
+    waverider, or the planar osculating planes of an osculating-cone one) is the wedge flow of
+    ``wedge_angle`` from the nose; the planar ``ramp_angles`` follow from the forebody end. The
+    shock-on-lip geometry of :func:`astpe_mdao.vehicle.inlet.inlet_geometry` is linear in the
+    capture height, so it is built at unit capture height and scaled until its first ramp ends
+    at ``forebody_length``.
+
+    Returns
+    -------
+    InletGeometry
+        In the inlet frame (x aft, y away from the body into the flow); ``y_lip`` is the capture
+        height.
+
+    Raises
+    ------
+    InletUnstartError, GeometryError
+        As :func:`~astpe_mdao.vehicle.inlet.inlet_geometry`.
+    """
+    ramps = np.concatenate([np.atleast_1d(wedge_angle), np.atleast_1d(ramp_angles)])
+    unit = inlet_geometry(design_mach, ramps, 1.0, gamma=gamma)
+    hc = forebody_length / unit.corner_x[1]
+    return dataclasses.replace(
+        unit,
+        corner_x=unit.corner_x * hc,
+        corner_y=unit.corner_y * hc,
+        x_lip=unit.x_lip * hc,
+        y_lip=unit.y_lip * hc,
+        x_shoulder=unit.x_shoulder * hc,
+        y_shoulder=unit.y_shoulder * hc,
+        throat_height=unit.throat_height * hc,
+        ramp_lengths=unit.ramp_lengths * hc,
+    )
+
+
 def build_geometry(params, gamma=1.4):
     """Derive every station of the SEM from its design variables.
 
@@ -391,13 +429,13 @@ def build_geometry(params, gamma=1.4):
     except ValueError as exc:
         raise GeometryError(f"forebody waverider: {exc}") from exc
     ramps = np.concatenate([np.atleast_1d(p.wedge_angle), np.atleast_1d(p.ramp_angles)])
-    unit = inlet_geometry(p.design_mach, ramps, 1.0, gamma=gamma)
-    hc = p.forebody_length / unit.corner_x[1]
-    cx = unit.corner_x * hc
-    cz = -unit.corner_y * hc
-    x_lip, z_lip = unit.x_lip * hc, -unit.y_lip * hc
-    x_sh, z_sh = unit.x_shoulder * hc, -unit.y_shoulder * hc
-    h_t = unit.throat_height * hc
+    inl = forebody_inlet(p.design_mach, p.wedge_angle, p.ramp_angles, p.forebody_length, gamma)
+    hc = inl.y_lip
+    cx = inl.corner_x
+    cz = -inl.corner_y
+    x_lip, z_lip = inl.x_lip, -inl.y_lip
+    x_sh, z_sh = inl.x_shoulder, -inl.y_shoulder
+    h_t = inl.throat_height
     x_ce_entry = x_sh + p.isolator_length
     x_exp = x_ce_entry + p.combustor_constant_length
     x_ce = x_exp + p.combustor_expanding_length

@@ -102,3 +102,16 @@ def test_complex_step_of_properties(sem_base, name):
     dv = 1e-6 * abs(v0)
     fd = (f(v0 + dv) - f(v0 - dv)) / (2 * dv)
     assert np.allclose(cs, fd, rtol=1e-5, atol=1e-8 * np.max(np.abs(fd)))
+
+
+def test_planar_ramps_behind_an_osculating_cone_forebody_meet_shock_on_lip():
+    from astpe_mdao.vehicle.geometry import forebody_inlet
+    from astpe_mdao.vehicle.waverider.osculating_cone import osculating_cone_waverider
+
+    oc = osculating_cone_waverider(8.0, 12 * D, 1.0, 0.25, 0.1, 0.3)
+    inl = forebody_inlet(8.0, oc.wedge_angle, np.array([4 * D, 4 * D]), oc.length)
+    # The centre (planar) plane's lower surface ends where the first ramp starts ...
+    assert inl.corner_x[1] == pytest.approx(oc.X[0, -1], rel=1e-12)
+    assert -inl.corner_y[1] == pytest.approx(oc.Z[0, -1] - oc.le_z[0], rel=1e-9)
+    # ... and the lip lies on the forebody's design shock (shock-on-lip).
+    assert inl.y_lip / inl.x_lip == pytest.approx(np.tan(oc.shock_angle), rel=1e-12)
