@@ -14,6 +14,16 @@ from astpe_mdao.components.ucda import UCDA
 from astpe_mdao.vehicle.geometry import BOUNDS, SEMParams
 
 
+def _add_atmosphere(group, case):
+    """The freestream at the case's altitude, promoted under the DESIGN.md names."""
+    group.add_subsystem(
+        "atmosphere",
+        Atmosphere(num_nodes=1, **case.atmosphere_options()),
+        promotes_inputs=["altitude"],
+        promotes_outputs=["p_inf", "T_inf", "rho_inf", "a_inf", "mu_inf"],
+    )
+
+
 class InletStudy(om.Group):
     """Atmosphere -> UCDA inlet at one flight condition (study ``inlet``)."""
 
@@ -48,12 +58,7 @@ class InletStudy(om.Group):
         )
         design.add_output("width", inl.width, units="m", desc="inlet capture width")
         self.add_subsystem("design", design, promotes=["*"])
-        self.add_subsystem(
-            "atmosphere",
-            Atmosphere(num_nodes=1, **case.atmosphere_options()),
-            promotes_inputs=["altitude"],
-            promotes_outputs=["p_inf", "T_inf", "rho_inf", "a_inf", "mu_inf"],
-        )
+        _add_atmosphere(self, case)
         self.add_subsystem("inlet", Inlet(n_ramps=n, gamma=float(inl.gamma)), promotes=["*"])
 
 
@@ -84,12 +89,7 @@ class SEMAeroStudy(om.Group):
                 "x_mrp", aero.moment_reference, units="m", desc="moment reference point"
             )
         self.add_subsystem("design", design, promotes=["*"])
-        self.add_subsystem(
-            "atmosphere",
-            Atmosphere(num_nodes=1, **case.atmosphere_options()),
-            promotes_inputs=["altitude"],
-            promotes_outputs=["p_inf", "T_inf", "rho_inf", "a_inf", "mu_inf"],
-        )
+        _add_atmosphere(self, case)
         self.add_subsystem(
             "ucda",
             UCDA(

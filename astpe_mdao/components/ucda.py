@@ -67,6 +67,16 @@ def add_sem_inputs(comp, n_ramps):
             comp.add_input(name, 0.5 * (lo + hi), units=units, desc=desc)
 
 
+def _declare_aero_options(options):
+    """Options shared by ExternalAeroComp and the UCDA group."""
+    options.declare("n_ramps", types=int, default=2, lower=1, desc="inlet ramps")
+    options.declare("n_nodes", types=int, default=21, lower=3, desc="structural nodes")
+    options.declare("n_modes", types=int, default=0, lower=0, desc="elastic modes")
+    options.declare("gamma", types=float, default=1.4, desc="ratio of specific heats")
+    options.declare("T_wall", types=float, default=300.0, desc="wall temperature, K")
+    options.declare("transition", types=float, default=250.0, desc="transition Re_theta/M_e")
+
+
 def sem_from_inputs(inputs):
     """:class:`SEMParams` from the component inputs (scalars unwrapped)."""
     kw = {}
@@ -123,14 +133,7 @@ class ExternalAeroComp(om.ExplicitComponent):
     heating, forces, moments, control-surface loads, line loads and generalised forces."""
 
     def initialize(self):
-        self.options.declare("n_ramps", types=int, default=2, lower=1, desc="inlet ramps")
-        self.options.declare("n_nodes", types=int, default=21, lower=3, desc="structural nodes")
-        self.options.declare("n_modes", types=int, default=0, lower=0, desc="elastic modes")
-        self.options.declare("gamma", types=float, default=1.4, desc="ratio of specific heats")
-        self.options.declare("T_wall", types=float, default=300.0, desc="wall temperature, K")
-        self.options.declare(
-            "transition", types=float, default=250.0, desc="transition Re_theta/M_e"
-        )
+        _declare_aero_options(self.options)
         self.options.declare(
             "disc", types=Discretisation, default=Discretisation(), desc="panel counts"
         )
@@ -214,14 +217,7 @@ class UCDA(om.Group):
     """UCDA vehicle block (the N2 name ``ucda``): geometry and external aerodynamics."""
 
     def initialize(self):
-        self.options.declare("n_ramps", types=int, default=2, lower=1, desc="inlet ramps")
-        self.options.declare("n_nodes", types=int, default=21, lower=3, desc="structural nodes")
-        self.options.declare("n_modes", types=int, default=0, lower=0, desc="elastic modes")
-        self.options.declare("gamma", types=float, default=1.4, desc="ratio of specific heats")
-        self.options.declare("T_wall", types=float, default=300.0, desc="wall temperature, K")
-        self.options.declare(
-            "transition", types=float, default=250.0, desc="transition Re_theta/M_e"
-        )
+        _declare_aero_options(self.options)
 
     def setup(self):
         o = self.options
