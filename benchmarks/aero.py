@@ -185,6 +185,47 @@ def main():
           f"-> ours is {t_peer / t_ours:.0f}x faster")
     print(f"  agreement: max |p/p_peer - 1| = {dp:.2e}, max |M/M_peer - 1| = {dm:.2e}")
 
+    # The OpenMDAO component: a flight-condition change reuses the geometry and panels; a
+    # geometry change rebuilds them; the complex-step Jacobian costs one complex run per input.
+    import openmdao.api as om
+
+    from astpe_mdao.components.ucda import ExternalAeroComp
+    from astpe_mdao.vehicle.geometry import SEMParams
+
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("aero", ExternalAeroComp(n_ramps=len(params.ramp_angles)),
+                             promotes=["*"])
+    prob.setup(force_alloc_complex=True)
+    for name in SEMParams.names():
+        prob.set_val(name, getattr(params, name))
+    prob.set_val("mach", m)
+    prob.set_val("p_inf", p_inf)
+    prob.set_val("T_inf", t_inf)
+    prob.set_val("x_mrp", x_ref)
+    prob.run_model()
+    k = [0]
+
+    def flight():
+        k[0] += 1
+        prob.set_val("alpha", 1e-3 * (k[0] % 7))
+        prob.run_model()
+
+    def geometry():
+        k[0] += 1
+        prob.set_val("span", 0.6 + 1e-3 * (k[0] % 7))
+        prob.run_model()
+
+    t_fl, t_ge = best(flight, n=10, repeat=3), best(geometry, n=10, repeat=3)
+    t0 = time.perf_counter()
+    prob.compute_totals(of=["F_z"], wrt=["alpha"])  # warm-up
+    t0 = time.perf_counter()
+    prob.model.run_linearize()
+    t_lin = time.perf_counter() - t0
+    n_in = len(prob.model.aero._var_rel_names["input"])
+    print(f"  component run_model, flight change (cached geometry): {t_fl * 1e3:6.2f} ms")
+    print(f"  component run_model, geometry change:                 {t_ge * 1e3:6.2f} ms")
+    print(f"  component cs Jacobian ({n_in} inputs):                 {t_lin * 1e3:6.0f} ms")
+
     t0 = time.perf_counter()
     for _ in range(5):
         osculating_cone_waverider(8.0, np.radians(12.0), 1.0, 0.25, 0.1, 0.3)

@@ -9,7 +9,7 @@ their complex-step partials run through the whole chain (DESIGN.md section 4).
 import numpy as np
 import openmdao.api as om
 
-from astpe_mdao.vehicle.aero import Discretisation, external_aero
+from astpe_mdao.vehicle.aero import Discretisation, build_panels, external_aero
 from astpe_mdao.vehicle.geometry import BOUNDS, SEMParams, build_geometry
 
 #: SEM outputs of the geometry component: name -> (units, desc).
@@ -180,9 +180,28 @@ class ExternalAeroComp(om.ExplicitComponent):
         strips = N_INNER + d.outer_strips + d.upper_strips
         return strips * d.n_points(self.options["n_ramps"])
 
+    def _geometry(self, inputs):
+        """Geometry and panels, rebuilt only when the geometric inputs or delta change.
+
+        Flight-condition sweeps, trim iterations and the complex-step columns of mach, alpha,
+        p_inf, ... reuse them (the key holds the exact input values, imaginary parts included).
+        """
+        gkey = b"".join(np.asarray(inputs[n]).tobytes() for n in SEMParams.names())
+        pkey = gkey + np.asarray(inputs["delta"]).tobytes()
+        cache = getattr(self, "_cache", None)
+        if cache is not None and cache[0] == pkey:
+            return cache[1], cache[2]
+        if cache is not None and cache[0][: len(gkey)] == gkey and len(cache[0]) == len(pkey):
+            g = cache[1]
+        else:
+            g = build_geometry(sem_from_inputs(inputs), gamma=self.options["gamma"])
+        panels = build_panels(g, inputs["delta"][0], self.options["disc"])
+        self._cache = (pkey, g, panels)
+        return g, panels
+
     def compute(self, inputs, outputs):
         o = self.options
-        g = build_geometry(sem_from_inputs(inputs), gamma=o["gamma"])
+        g, panels = self._geometry(inputs)
         kw = {}
         if o["n_modes"]:
             kw = {"eta": inputs["eta"], "mode_shape": inputs["mode_shape"]}
@@ -199,6 +218,7 @@ class ExternalAeroComp(om.ExplicitComponent):
             gamma=o["gamma"],
             transition=o["transition"],
             disc=o["disc"],
+            panels=panels,
             **kw,
         )
         for name, (attr, _, _) in _AERO_SCALARS.items():

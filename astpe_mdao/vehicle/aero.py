@@ -429,6 +429,7 @@ def external_aero(
     R=R_AIR,
     transition=250.0,
     disc=Discretisation(),
+    panels=None,
 ):
     """Surface flow, friction, heating, forces, moments and loads of the SEM.
 
@@ -454,6 +455,9 @@ def external_aero(
     transition : float
         Transition criterion Re_theta / M_e (see :func:`astpe_mdao.vehicle.viscous.eckert`).
     disc : Discretisation
+    panels : Panels, optional
+        ``build_panels(g, delta, disc)`` when the caller already has it (geometry and deflection
+        unchanged); built here otherwise.
 
     Returns
     -------
@@ -464,7 +468,8 @@ def external_aero(
     ShockDetachedError, ExpansionLimitError
         From the surface-flow march.
     """
-    panels = build_panels(g, delta, disc)
+    if panels is None:
+        panels = build_panels(g, delta, disc)
     x_nodes = g.x_tail * np.linspace(0.0, 1.0, n_nodes)
     nrm = panels.normal
     if eta is not None and len(eta) > 0:

@@ -80,6 +80,17 @@ def test_component_matches_physics(sem_base):
     for name in ("F_x", "F_z", "M_y", "lift", "drag", "hinge_moment"):
         assert prob.get_val(name)[0] == pytest.approx(getattr(r, name), rel=1e-12)
     assert np.allclose(prob.get_val("line_load"), r.line_load, rtol=1e-12)
+    # The geometry/panel cache must follow every change of a geometric input or of delta.
+    for name, value in (("delta", 3 * D), ("span", 0.62), ("mach", 7.5), ("delta", -2 * D)):
+        prob.set_val(name, value)
+        prob.run_model()
+        p = dataclasses.replace(sem_base, span=prob.get_val("span")[0])
+        r = external_aero(
+            build_geometry(p), prob.get_val("mach")[0], 2 * D, prob.get_val("delta")[0],
+            1500.0, 225.0, x_ref=2.9, n_nodes=9,
+        )
+        assert prob.get_val("F_z")[0] == pytest.approx(r.F_z, rel=1e-12), name
+        assert prob.get_val("hinge_moment")[0] == pytest.approx(r.hinge_moment, rel=1e-12), name
 
 
 def test_ucda_group_moment_reference_from_centroid(sem_base):
