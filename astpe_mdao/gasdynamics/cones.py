@@ -23,7 +23,8 @@ The weak root is bracketed on a coarse beta grid (no sign change -> detached), r
 Illinois method on real values, and then, for complex input, Newton steps in complex arithmetic
 (dR/dbeta from a real central difference) converge the complex-step part of beta.
 
-That robust path is the fallback. The fast path (``_fast_solve``, tried first for every cone)
+That robust path is the fallback. The fast path (``_fast_solve``, tried first for every cone
+with theta_c >= 0.03 rad)
 integrates from the shock to the cone itself with a fixed-grid eighth-order Dormand-Prince
 (DOP853) scheme on 45 steps (graded as in ``_grid``), takes the shooting residual
 V_theta'(theta_c), and runs Newton on the shock angle from Rasmussen's hypersonic approximation,
@@ -34,6 +35,21 @@ converged real root converges the complex-step part exactly. Measured (``python
 benchmarks/gasdynamics.py`` and single calls): one cone 9 ms real / 11 ms complex, 1000 cones
 0.27 s / 0.33 s, against 226 / 357 ms and 2.1 / 2.8 s for the robust path alone; shock angles
 agree with it to 4e-10 rad, within its own discretisation error.
+
+Small cones. With beta - mu ~ theta_c^4 the fast grid does not resolve the layer behind the
+nearly-Mach-wave shock, and the fast Newton iteration converges to wrong roots (measured up to
+theta_c = 0.0148 rad, Mach 1.05-30, gamma 1.1-1.67; e.g. 20 % error in p at M = 5,
+theta_c = 3e-3), while the robust path's bracket fails once theta_c(mu + 1e-9) > theta_c. Cones
+with theta_c < ``_SMALL_CONE`` = 0.03 rad therefore take ``_solve_small``: Illinois iteration on
+theta_c(beta) - theta_c in u = (beta - mu)^(1/4), on the RK4 integration of ``_surface``
+(against an independent solve_ivp + brentq solution, tests/gasdynamics/test_gasdyn_small_cones.py:
+shock angle within 1e-10 rad; p - 1 within 1.1e-6 of itself next to the slender threshold at
+Mach 30, ~1e-7 at Mach <= 5, ~3e-8 from M theta_c ~ 0.03). Below M theta_c = ``_SLENDER_K``
+= 6e-3 the shooting problem is ill-conditioned (beta - mu < 1e-10 to 5e-9 rad) and the
+closed-form slender-body solution is used (``_slender_surface``: shock angle = Mach angle,
+p0 ratio 1, error ~7 (M theta_c)^2 of p - 1, i.e. <= 2.6e-4 of p - 1 or 1e-7 of p). Measured
+cost of the small-cone path (3-8 RK4 shootings per cone): one cone 0.21 s real / 0.31 s
+complex, 100 cones 0.31 / 0.45 s (similar to the robust path); slender cones ~0.25 ms a call.
 """
 
 import math
@@ -316,6 +332,164 @@ def _solve_live(mach, cone, gamma, tol, maxiter):
     return b, vr_c
 
 
+# --- Small cones -----------------------------------------------------------------------------
+#
+# The fast path's fixed grid does not resolve the near-shock layer once beta - mu << beta - theta_c
+# (beta - mu ~ theta_c^4). Measured against the Illinois/RK4 solution (``_solve_small``, and
+# ``cone_table._solve_nodes``) on a 40 x 60 grid (Mach 1.05-30, theta_c 2e-4 to 0.05 rad, gamma
+# 1.4), 2 x 750 points at gamma 1.15 and 1.67 and 1500 random points (Mach 1.1-30, theta_c
+# 0.01-0.08 rad, gamma 1.1-1.67), it accepts wrong roots (shock angle off by ~1e-3 rad, p - 1
+# off by up to a factor 600) for theta_c up to 0.0148 rad and never above; where it converges
+# above 0.03 rad the shock angles agree to 8e-10 rad.
+# Cones below _SMALL_CONE (2x margin, chosen here) therefore take ``_solve_small``, and below
+# M theta_c = _SLENDER_K slender-body theory (``_slender_surface``).
+_SMALL_CONE = 0.03
+# Slender-body threshold on M theta_c: slender theory's error in p - 1 is ~7 (M theta_c)^2, i.e.
+# 2.6e-4 of p - 1 (1e-7 of p) at the threshold, while the shooting solution loses accuracy below
+# it (beta - mu -> 1e-10 rad or less, where the rounding of beta limits theta_c(beta)); the
+# same value as the cone-table generator (cone_table._SLENDER_K), measured there.
+_SLENDER_K = 6e-3
+
+
+def _slender_surface(mach, cone, gamma):
+    """Surface p, T ratios and Mach number of a slender cone (M theta_c < ``_SLENDER_K``).
+
+    Linearised slender-body theory of the cone (e.g. Liepmann, H. W. and Roshko, A., *Elements
+    of Gasdynamics*, Wiley 1957, chapter 9): Cp = theta^2 (2 ln(2 / (B theta)) - 1),
+    B = sqrt(M^2 - 1), p/p_inf = 1 + (gamma/2) M^2 Cp. The shock is a Mach wave to this order
+    (its strength is O(theta^4), its entropy jump third order in that), so T and M_c follow from
+    the isentropic relations (NACA 1135 eqs. 43-44). Same formulas as
+    ``cone_table._slender_nodes`` (duplicated here to avoid an import cycle). Relative error of
+    p - 1, measured against ``_solve_small`` and an independent solve_ivp solution: -(4 to 7.3)
+    (M theta)^2 at M theta = 6e-3 (Mach 1.5 to 30), i.e. at most 2.6e-4 of p - 1 there.
+    """
+    bb = np.sqrt(mach * mach - 1.0)
+    cp = cone * cone * (2.0 * np.log(2.0 / (bb * cone)) - 1.0)
+    p = 1.0 + 0.5 * gamma * mach * mach * cp
+    t0t = _t0_t(mach, gamma)
+    t = p ** ((gamma - 1.0) / gamma)
+    mc = np.sqrt((t0t / t - 1.0) / (0.5 * (gamma - 1.0)))
+    return p, t, mc
+
+
+def _small_residual(mach, beta, cone, gamma):
+    """theta_c(beta) - cone from ``_surface`` (inner end 0.2 cone); -0.8 cone if not reached.
+
+    The constant -0.8 cone is where theta_c(beta) - cone would be if theta_c were proportional
+    to (beta - mu)^(1/4) (so the residual stays monotone in u = (beta - mu)^(1/4)). Returns the
+    residual and V_r' on the surface.
+    """
+    theta_end = 0.2 * np.real(cone) + 0.0 * np.real(beta)
+    theta_c, vr_c, found, _ = _surface(mach, beta, gamma, theta_end)
+    return np.where(found, theta_c - cone, -0.8 * cone), vr_c, found
+
+
+def _solve_small(mach, cone, gamma, tol, maxiter, itmax=100):
+    """Shock angle and surface V_r' of small cones (theta_c < ``_SMALL_CONE``).
+
+    Illinois iteration on R(u) = theta_c(mu + u^4) - theta_c with u = (beta - mu)^(1/4), in
+    which theta_c is nearly linear for slender cones (beta - mu ~ theta_c^4, measured). The
+    lower end u = 0 (the Mach cone) has R = -theta_c exactly (theta_c(mu) = 0); the upper end
+    starts at 1.5 times a rough estimate beta - mu ~ 2.5 ((g+1)/2.4)^2 M^4 theta^4 / sqrt(M^2-1)
+    (fitted here to the measured shock angles at gamma = 1.4, within a factor 1.8 over Mach
+    1.5-30; only a starting point) and is widened until R > 0. The cone surface is found by
+    ``_surface`` (as in ``cone_table._solve_nodes``, whose logic this duplicates). Cones without
+    a bracket (near detachment at Mach -> 1) go through ``_solve_slow``. For complex input,
+    complex Newton steps on R(beta) at the converged real beta (dR/dbeta by a complex step on
+    the real beta) converge the complex-step part, as in ``_solve_slow`` but with the real part
+    held fixed.
+    """
+    m, c, g = np.real(mach), np.real(cone), np.real(gamma)
+    mu = np.arcsin(1.0 / m)
+    top = 0.5 * np.pi - 1e-9
+
+    def res(u, idx):
+        return _small_residual(m[idx], mu[idx] + u**4, c[idx], g[idx])
+
+    n = len(m)
+    d_est = 2.5 * ((g + 1.0) / 2.4) ** 2 * m**4 * c**4 / np.sqrt(m * m - 1.0)
+    hi = np.minimum(1.2 * d_est**0.25, (top - mu) ** 0.25)
+    all_idx = np.arange(n)
+    fhi = res(hi, all_idx)[0]
+    for _ in range(20):
+        need = np.flatnonzero(~(fhi > 0.0) & (mu + hi**4 < top))
+        if need.size == 0:
+            break
+        hi[need] = np.minimum(1.5 * hi[need], (top - mu[need]) ** 0.25)
+        fhi[need] = res(hi[need], need)[0]
+    ok = fhi > 0.0
+    vr_c = np.zeros(n, dtype=np.result_type(mach, cone, gamma))
+    b = np.zeros(n, dtype=vr_c.dtype)
+    if not ok.all():
+        bad = np.flatnonzero(~ok)
+        b[bad], vr_c[bad] = _solve_slow(mach[bad], cone[bad], gamma[bad], tol, maxiter)
+    idx = np.flatnonzero(ok)
+    if idx.size == 0:
+        return b, vr_c
+    lo, hi, fhi = np.zeros(idx.size), hi[idx], fhi[idx]
+    flo = -c[idx]
+    x = hi.copy()
+    side = np.zeros(idx.size)
+    active = np.arange(idx.size)
+    vr_last, found_last = np.zeros(idx.size), np.zeros(idx.size, dtype=bool)
+    for _ in range(itmax):
+        a, bb, fa, fb = lo[active], hi[active], flo[active], fhi[active]
+        xn = bb - fb * (bb - a) / (fb - fa)
+        xn = np.where((xn > a) & (xn < bb), xn, 0.5 * (a + bb))
+        fx, vr_x, found_x = res(xn, idx[active])
+        vr_last[active], found_last[active] = vr_x, found_x
+        neg = fx < 0.0
+        lo[active] = np.where(neg, xn, a)
+        hi[active] = np.where(neg, bb, xn)
+        s = side[active]
+        flo[active] = np.where(neg, fx, np.where(s == -1, 0.5 * fa, fa))
+        fhi[active] = np.where(neg, np.where(s == 1, 0.5 * fb, fb), fx)
+        side[active] = np.where(neg, 1, -1)
+        # Converged when |R| < 1e-12 theta_c (p - 1 then within ~2e-12 of itself, far below
+        # the discretisation error) or beta (not u) is resolved to a few ulp: near the root R
+        # is rounding noise of theta_c(beta) (up to ~1e-8 theta_c near the slender threshold).
+        # The ulp test on R uses the Newton correction R / (dR/dbeta), dR/dbeta ~ theta_c /
+        # (4 (beta - mu)).
+        ulp = 4.0 * np.finfo(float).eps * (mu[idx[active]] + xn**4)
+        done = (
+            (np.abs(fx) <= c[idx[active]] * np.maximum(1e-12, 0.25 * ulp / xn**4))
+            | (hi[active] ** 4 - lo[active] ** 4 <= 2.0 * ulp)
+            | (np.abs(xn**4 - x[active] ** 4) <= ulp)
+        )
+        x[active] = xn
+        active = active[~done]
+        if active.size == 0:
+            break
+    else:
+        raise ConvergenceError("taylor_maccoll: small-cone shock-angle iteration did not converge")
+    bs = mu[idx] + x**4
+    if np.iscomplexobj(vr_c):
+        h = 1e-30 * bs
+        dr = np.imag(_small_residual(m[idx], bs + 1j * h, c[idx], g[idx])[0]) / h
+        bs = bs.astype(complex)
+        mi, ci, gi = mach[idx], cone[idx], gamma[idx]
+        for it in range(maxiter):
+            # Only the complex part is updated: the real root is converged to rounding, and
+            # moving it by an ulp changes dR/dbeta by ~ulp / (beta - mu) (1e-7 near M theta_c
+            # = _SLENDER_K at Mach 30), which would stall the iteration at that level.
+            r, vr_s, found = _small_residual(mi, bs, ci, gi)
+            step = r / dr
+            bs = bs - 1j * step.imag
+            if np.all(np.abs(step.imag) <= tol * np.abs(bs.imag) + 1e-300):
+                break
+            if it == maxiter - 1:
+                raise ConvergenceError(
+                    "taylor_maccoll: complex Newton on the small-cone shock angle did not converge"
+                )
+        # V_r' is from the last evaluation, before a final step below tol of Im(beta).
+    else:
+        vr_s, found = vr_last, found_last  # the last iterate is the root
+    if not found.all():
+        raise ConvergenceError("taylor_maccoll: small-cone surface not reached")
+    b[idx], vr_c[idx] = bs, vr_s
+    return b, vr_c
+
+
 # --- Fast path: fixed-grid DOP853 shooting to the cone with Newton on the shock angle ----------
 #
 # Eighth-order explicit Runge-Kutta tableau of Dormand & Prince (Prince, P. J. and Dormand, J. R.,
@@ -554,7 +728,9 @@ def taylor_maccoll(mach, cone_angle, gamma=1.4, tol=1e-12, maxiter=10):
     mach : array_like
         Freestream Mach number (> 1).
     cone_angle : array_like
-        Cone half-angle in radians (>= 0; 0 gives the Mach cone and freestream values).
+        Cone half-angle in radians (>= 0; 0 gives the Mach cone and freestream values). Cones
+        below 0.03 rad use the small-cone shooting path, cones with M theta_c < 6e-3 the
+        slender-body closed form (module docstring).
     gamma : array_like, optional
         Ratio of specific heats.
     tol : float, optional
@@ -589,17 +765,26 @@ def taylor_maccoll(mach, cone_angle, gamma=1.4, tol=1e-12, maxiter=10):
         raise ValueError(f"taylor_maccoll: freestream Mach must be > 1, got {np.min(m)}")
     if np.any(c < 0.0):
         raise ValueError("taylor_maccoll: cone half-angle must be >= 0")
-    beta = np.arcsin(1.0 / mach)  # cone_angle == 0: the Mach cone
-    live = np.flatnonzero(c > 0.0)
+    # cone_angle == 0 and slender cones (M theta_c < _SLENDER_K): the Mach cone.
+    beta = np.arcsin(1.0 / mach)
+    slender = (c > 0.0) & (m * c < _SLENDER_K)
+    small = (c > 0.0) & ~slender & (c < _SMALL_CONE)
+    live = np.flatnonzero(c >= _SMALL_CONE)  # never slender (M > 1)
     v_c = _v_prime(mach, gamma)
     if live.size:
         beta[live], v_c[live] = _solve_live(mach[live], cone[live], gamma[live], tol, maxiter)
+    if small.any():
+        i = np.flatnonzero(small)
+        beta[i], v_c[i] = _solve_small(mach[i], cone[i], gamma[i], tol, maxiter)
     mach_c = _mach_from_v(v_c, gamma)
     mn1 = mach * np.sin(beta)
     mach_n2, p_sh, _, _, p0r = _normal_relations(mn1, gamma)
     delta = np.arctan(_tan_theta(mach, beta, gamma))
     t_ratio = _t0_t(mach, gamma) / _t0_t(mach_c, gamma)
     p_c = p0r * t_ratio ** (gamma / (gamma - 1.0))
+    if slender.any():
+        i = np.flatnonzero(slender)
+        p_c[i], t_ratio[i], mach_c[i] = _slender_surface(mach[i], cone[i], gamma[i])
 
     def o(x):
         return out(np.reshape(x, shape))

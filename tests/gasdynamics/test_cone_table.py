@@ -31,7 +31,7 @@ def test_data_file_small():
 
 def test_random_points_against_taylor_maccoll():
     mach, theta = _random_points(200, seed=7)
-    keep = theta >= 0.01  # where taylor_maccoll is reliable (module docstring)
+    keep = theta >= 0.01  # where the exact solver is cheap (module docstring)
     mach, theta = mach[keep], theta[keep]
     assert mach.size > 150
     tab = ct.cone_surface(mach, theta)

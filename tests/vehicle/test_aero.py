@@ -111,7 +111,7 @@ def test_lift_grows_with_alpha_and_detachment_raises(geom):
     cl = [run(geom, alpha=a * D).C_L for a in (-2, 0, 2, 4, 6)]
     assert np.all(np.diff(cl) > 0)
     with pytest.raises(ShockDetachedError):
-        run(geom, alpha=30 * D)
+        run(geom, alpha=40 * D)  # 6 + 40 deg on the forebody wedge exceeds 43 deg at Mach 7
 
 
 def test_grid_convergence(geom):
