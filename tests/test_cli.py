@@ -164,3 +164,39 @@ def test_optimizer_stopping_short_exits_3_but_keeps_the_values(tmp_path):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["status"].startswith("optimizer did not converge")
     assert "ke_efficiency_throat" in summary["values"]
+
+
+SEM = ROOT / "cases" / "sem_aero.toml"
+
+
+def test_sem_run_writes_its_outputs(tmp_path, capsys):
+    out = tmp_path / "sem"
+    assert main(["run", str(SEM), "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "ok"
+    v = summary["values"]
+    assert v["lift"]["units"] == "N" and v["volume"]["units"] == "m**3"
+    assert v["M_y"]["units"] == "N*m" and v["x_centroid"]["units"] == "m"
+    assert len(v["p_e"]["value"]) == len(v["x_surface"]["value"]) == 180
+    assert sorted(p.name for p in (out / "plots").glob("*.png")) == [
+        "sem_planform.png",
+        "surface_pressure.png",
+    ]
+
+
+def test_sem_detached_shock_exits_3_with_the_reason(tmp_path):
+    # At Mach 1.6 the 22.6 deg upper nose cannot carry an attached shock.
+    case = _write(tmp_path, SEM.read_text().replace("mach = 7.0\n", "mach = 1.6\n", 1))
+    out = tmp_path / "o"
+    assert main(["run", str(case), "--out", str(out)]) == 3
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"].startswith("ShockDetachedError: ")
+    assert (out / "plots" / "sem_planform.png").exists()
+
+
+def test_sem_sweep_case_runs(tmp_path, capsys):
+    text = (ROOT / "cases" / "sem_aero_sweep.toml").read_text()
+    text = text.replace("mach = [5.0, 6.0, 7.0, 8.0, 9.0]", "mach = [6.0, 8.0]")
+    out = tmp_path / "sw"
+    assert main(["run", str(_write(tmp_path, text, "sem_aero_sweep.toml")), "--out", str(out)]) == 0
+    assert (out / "plots" / "doe_responses.png").exists()

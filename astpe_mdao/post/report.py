@@ -61,12 +61,20 @@ def history_plots(reader, plots_dir):
     is_doe = len(responses) == 0
     if is_doe:
         # DOE: every scalar output that varies, against the first factor, one series per level
-        # of the second factor (if any).
+        # of the second factor (if any); further factors are held at their middle level.
         factor = dvs[0]
         other = dvs[1] if len(dvs) > 1 else None
 
         def col(name):
             return np.array([np.asarray(c.get_val(name)).reshape(-1)[0] for c in cases])
+
+        held, notes = np.ones(len(cases), dtype=bool), []
+        for extra in dvs[2:]:
+            z = col(extra)
+            levels = np.unique(z)
+            lev = levels[len(levels) // 2]
+            held &= z == lev
+            notes.append(f"{prom.get(extra, extra)} = {lev:.4g} (of {len(levels)} levels)")
 
         x = col(factor)
         names = []
@@ -80,10 +88,10 @@ def history_plots(reader, plots_dir):
         ncol = 3
         nrow = max(1, int(np.ceil(nplot / ncol)))
         fig, axes = plt.subplots(nrow, ncol, figsize=(4 * ncol, 2.8 * nrow), squeeze=False)
-        groups = [(None, ok)]
+        groups = [(None, ok & held)]
         if other is not None:
             z = col(other)
-            groups = [(lev, ok & (z == lev)) for lev in np.unique(z)]
+            groups = [(lev, ok & held & (z == lev)) for lev in np.unique(z)]
         for ax, name in zip(axes.flat, names[:nplot], strict=False):
             y = col(name)
             for lev, mask in groups:
@@ -97,7 +105,8 @@ def history_plots(reader, plots_dir):
             axes.flat[0].legend(fontsize=7)
         for ax in list(axes.flat)[nplot:]:
             ax.set_visible(False)
-        fig.suptitle(f"DOE: {ok.sum()} of {len(cases)} cases succeeded")
+        held_txt = ("; shown at " + ", ".join(notes)) if notes else ""
+        fig.suptitle(f"DOE: {ok.sum()} of {len(cases)} cases succeeded{held_txt}", fontsize=10)
         fig.tight_layout()
         path = plots_dir / "doe_responses.png"
         fig.savefig(path, dpi=110)
