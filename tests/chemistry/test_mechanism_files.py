@@ -114,9 +114,7 @@ def test_header_documents_the_missing_seed_mechanism():
 @pytest.mark.parametrize("path", FILES)
 def test_every_reaction_balances_in_elements(path):
     gas = load(path)
-    comp = np.array(
-        [[gas.n_atoms(k, e) for e in gas.element_names] for k in range(gas.n_species)]
-    )
+    comp = np.array([[gas.n_atoms(k, e) for e in gas.element_names] for k in range(gas.n_species)])
     net = gas.product_stoich_coeffs - gas.reactant_stoich_coeffs  # (n_species, n_reactions)
     np.testing.assert_array_equal(net.T @ comp, 0.0)
 
@@ -293,9 +291,7 @@ def test_jet_a_thermo_equals_nasa_gas(kundu):
     k = kundu.species_index("C12H23")
     for temperature in THERMO_T:
         for prop in ("cp", "h", "s"):
-            assert getattr(ours.thermo, prop)(temperature) == getattr(ref.thermo, prop)(
-                temperature
-            )
+            assert getattr(ours.thermo, prop)(temperature) == getattr(ref.thermo, prop)(temperature)
         kundu.TP = temperature, ct.one_atm
         assert kundu.standard_cp_R[k] * ct.gas_constant == pytest.approx(
             ref.thermo.cp(temperature), rel=1e-14

@@ -1,0 +1,137 @@
+"""NASA-7 ideal-gas thermodynamics, vectorised over states and complex-step safe in T.
+
+NASA-7 polynomials (McBride, Gordon and Reno, NASA TM-4513, 1993, eqs. 2-4; the form Cantera's
+``NasaPoly2`` evaluates):
+
+    cp/R  = a1 + a2 T + a3 T^2 + a4 T^3 + a5 T^4
+    h/RT  = a1 + a2 T/2 + a3 T^2/3 + a4 T^3/4 + a5 T^4/5 + a6/T
+    s0/R  = a1 ln T + a2 T + a3 T^2/2 + a4 T^3/3 + a5 T^4/4 + a7
+
+with the low-range coefficients for ``Re T <= T_mid`` and the high range above (Cantera's rule);
+outside ``[t_min, t_max]`` the polynomials are extrapolated, as Cantera does. ``s0`` and ``g0`` are
+at the standard pressure 101325 Pa. Temperatures ``T`` are scalars or arrays of shape ``(S,)``;
+per-species results have shape ``T.shape + (K,)``. Mixture functions take mass fractions ``Y`` of
+shape ``(..., K)``.
+"""
+
+import numpy as np
+
+from astpe_mdao.chemistry.mechanism import GAS_CONSTANT
+
+
+def _matrix(mech):
+    """(7, 6K) matrix mapping the basis [1, T, T^2, T^3, T^4, 1/T, ln T] to
+    [cp/R low, cp/R high, h/RT low, h/RT high, s/R low, s/R high] (cached on the mechanism)."""
+    M = mech.__dict__.get("_thermo_matrix")
+    if M is None:
+        blocks = []
+        for kind in ("cp", "h", "s"):
+            for a in (mech.nasa_low, mech.nasa_high):
+                B = np.zeros((7, a.shape[0]))
+                if kind == "cp":
+                    B[0:5] = a[:, 0:5].T
+                elif kind == "h":
+                    B[0:5] = (a[:, 0:5] / np.arange(1.0, 6.0)).T
+                    B[5] = a[:, 5]
+                else:
+                    B[0] = a[:, 6]
+                    B[1:5] = (a[:, 1:5] / np.arange(1.0, 5.0)).T
+                    B[6] = a[:, 0]
+                blocks.append(B)
+        M = np.ascontiguousarray(np.hstack(blocks))
+        M.setflags(write=False)
+        object.__setattr__(mech, "_thermo_matrix", M)
+    return M
+
+
+def _evaluate(mech, T, parts):
+    """Selected properties (``parts`` a tuple of 0 cp, 1 h, 2 s) for flat T (S,): list of (S, K).
+
+    The range is chosen per species on ``Re T <= t_mid`` (Cantera's rule)."""
+    K = mech.n_species
+    T = T[:, None]
+    T2 = T * T
+    B = np.concatenate((np.ones_like(T), T, T2, T2 * T, T2 * T2, 1.0 / T, np.log(T)), axis=1)
+    low = np.real(T) <= mech.t_mid
+    M = _matrix(mech)
+    out = []
+    for i in parts:
+        r = B @ M[:, 2 * i * K : (2 * i + 2) * K]
+        out.append(np.where(low, r[:, :K], r[:, K:]))
+    return out
+
+
+def _per_species(mech, T, parts):
+    T = np.asarray(T)
+    res = _evaluate(mech, T.reshape(-1), parts)
+    return [r.reshape(T.shape + (mech.n_species,)) for r in res]
+
+
+def cp_R(mech, T):
+    """Molar heat capacity over R, ``cp_k/R`` (dimensionless), shape T.shape + (K,)."""
+    return _per_species(mech, T, (0,))[0]
+
+
+def h_RT(mech, T):
+    """Molar enthalpy over RT, ``h_k/(R T)`` (dimensionless), shape T.shape + (K,)."""
+    return _per_species(mech, T, (1,))[0]
+
+
+def s_R(mech, T):
+    """Standard-state molar entropy over R, ``s0_k/R`` at 101325 Pa, shape T.shape + (K,)."""
+    return _per_species(mech, T, (2,))[0]
+
+
+def g_RT(mech, T):
+    """Standard-state Gibbs energy over RT, ``g0_k/(R T) = h/RT - s0/R``."""
+    h, s = _per_species(mech, T, (1, 2))
+    return h - s
+
+
+def thermo_all(mech, T):
+    """``(cp/R, h/RT, s0/R)`` in one pass, each of shape T.shape + (K,)."""
+    return tuple(_per_species(mech, T, (0, 1, 2)))
+
+
+def mean_molecular_weight(mech, Y):
+    """Mixture molecular weight ``W = 1 / sum(Y_k / W_k)`` [kg/kmol] from mass fractions."""
+    return 1.0 / (np.asarray(Y) @ (1.0 / mech.molecular_weights))
+
+
+def mole_fractions(mech, Y):
+    """Mole fractions ``X_k = Y_k W / W_k`` from mass fractions."""
+    Y = np.asarray(Y)
+    return Y / mech.molecular_weights * mean_molecular_weight(mech, Y)[..., None]
+
+
+def cp_mass(mech, T, Y):
+    """Mixture heat capacity at constant pressure per unit mass [J/(kg K)]."""
+    return GAS_CONSTANT * np.sum(np.asarray(Y) * cp_R(mech, T) / mech.molecular_weights, axis=-1)
+
+
+def cp_mole(mech, T, Y):
+    """Mixture heat capacity at constant pressure per unit mole [J/(kmol K)]."""
+    return cp_mass(mech, T, Y) * mean_molecular_weight(mech, Y)
+
+
+def h_mass(mech, T, Y):
+    """Mixture enthalpy per unit mass [J/kg] (NASA-7 reference: elements at 298.15 K)."""
+    T = np.asarray(T)
+    return GAS_CONSTANT * T * np.sum(
+        np.asarray(Y) * h_RT(mech, T) / mech.molecular_weights, axis=-1
+    )
+
+
+def h_mole(mech, T, Y):
+    """Mixture enthalpy per unit mole [J/kmol]."""
+    return h_mass(mech, T, Y) * mean_molecular_weight(mech, Y)
+
+
+def density(mech, T, p, Y):
+    """Ideal-gas density ``rho = p W / (R T)`` [kg/m^3]."""
+    return np.asarray(p) * mean_molecular_weight(mech, Y) / (GAS_CONSTANT * np.asarray(T))
+
+
+def concentrations(mech, rho, Y):
+    """Molar concentrations ``C_k = rho Y_k / W_k`` [kmol/m^3], shape Y.shape."""
+    return np.asarray(rho)[..., None] * np.asarray(Y) / mech.molecular_weights
