@@ -32,9 +32,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from astpe_mdao.csmath import cs_where, real
+from astpe_mdao.errors import AstpeAnalysisError
 
-#: Universal gas constant, J/(kmol K) (CODATA 2018, as Cantera uses).
-R_U = 8314.462618
+#: Universal gas constant, J/(kmol K): N_A k_B with the exact SI 2019 values (Cantera's value).
+R_U = 8314.46261815324
 
 
 @dataclass(frozen=True)
@@ -67,6 +68,43 @@ class PerfectGas:
     def production(self, T, rho, Y):
         """Mass production rates omega_k W_k, kg/(m^3 s): none (frozen)."""
         return 0.0 * Y
+
+
+@dataclass(frozen=True)
+class MixtureGas:
+    """Thermally perfect reacting mixture of a mechanism (:mod:`astpe_mdao.chemistry`).
+
+    NASA-7 species thermo; finite-rate mass production omega_k W_k from the mechanism's
+    kinetics, or none when ``frozen``.
+    """
+
+    mech: object
+    frozen: bool = False
+
+    @property
+    def molecular_weights(self):
+        return self.mech.molecular_weights
+
+    def h_species(self, T):
+        """Specific enthalpy of each species (formation included), J/kg."""
+        from astpe_mdao.chemistry.thermo import h_RT
+
+        return h_RT(self.mech, T) * R_U * T / self.mech.molecular_weights
+
+    def cp_species(self, T):
+        """Specific heat of each species, J/(kg K)."""
+        from astpe_mdao.chemistry.thermo import cp_R
+
+        return cp_R(self.mech, T) * R_U / self.mech.molecular_weights
+
+    def production(self, T, rho, Y):
+        """Mass production rates omega_k W_k, kg/(m^3 s)."""
+        if self.frozen:
+            return 0.0 * Y
+        from astpe_mdao.chemistry.kinetics import net_production_rates
+
+        W = self.mech.molecular_weights
+        return net_production_rates(self.mech, T, rho * Y / W) * W
 
 
 @dataclass(frozen=True)
@@ -221,3 +259,213 @@ def frozen_mach(y, gas):
     R = R_U * np.sum(Y / gas.molecular_weights)
     cp = np.sum(Y * gas.cp_species(T))
     return u / np.sqrt(cp / (cp - R) * R * T)
+
+
+class ThermalChokeError(AstpeAnalysisError):
+    """The frozen Mach number reaches 1 inside the duct: thermal choking, i.e. inlet unstart."""
+
+
+@dataclass
+class CombustorResult:
+    """Solution of :func:`solve_combustor` (SI units).
+
+    Attributes
+    ----------
+    x : ndarray (m,)
+        Output stations, m.
+    rho, u, T, p, mach : ndarray (m,)
+        Density, velocity, temperature, pressure and frozen Mach number.
+    Y : ndarray (n, m)
+        Mass fractions.
+    exit : dict
+        The state at the duct exit (``rho, u, T, p, mach, Y``), its mass flow ``mdot`` and
+        stream thrust ``stream_thrust = mdot u + p A``.
+    ignition_x : float or None
+        Station of the largest temperature gradient where the temperature has risen by more than
+        ``ignition_rise`` (K) above its entry value; None when the fuel does not ignite in the
+        duct (``status`` then says so).
+    combustion_efficiency : float
+        Fuel burned over fuel injected: (fuel mixed into the stream by the exit - fuel mass flow
+        left at the exit) / fuel mass flow injected, the fuel being species ``fuel``. Fuel that
+        never mixes (mixing efficiency below 1) counts as unburned.
+    status : str
+        "burning" or "no ignition in the duct".
+    n_fev, n_jev, n_steps : int
+        Solver counts.
+    """
+
+    x: np.ndarray
+    rho: np.ndarray
+    u: np.ndarray
+    T: np.ndarray
+    p: np.ndarray
+    mach: np.ndarray
+    Y: np.ndarray
+    exit: dict
+    ignition_x: float | None
+    combustion_efficiency: complex
+    status: str
+    n_fev: int
+    n_jev: int
+    n_steps: int
+
+
+def _pressure(y, gas):
+    return y[0] * R_U * np.sum(y[3:] / gas.molecular_weights) * y[2]
+
+
+def solve_combustor(
+    gas,
+    duct,
+    entry,
+    x_end,
+    additions=(),
+    walls=Walls(),
+    fuel=None,
+    fuel_injected=None,
+    ignition_rise=100.0,
+    rtol=1e-6,
+    atol=1e-10,
+    n_out=201,
+):
+    """Integrate the quasi-1-D combustor from the entry state to ``x_end``.
+
+    Parameters
+    ----------
+    gas : PerfectGas or MixtureGas
+    duct : Duct
+    entry : dict
+        Entry state: ``p`` [Pa], ``T`` [K], ``u`` [m/s] (or ``mach``) and ``Y`` (mass fractions).
+    x_end : float
+        Duct length, m.
+    additions : sequence of MassAddition
+    walls : Walls
+    fuel : int, optional
+        Index of the fuel species (for the combustion efficiency).
+    fuel_injected : float, optional
+        Fuel mass flow injected, kg/s (default: the sum of the additions' ``mdot * Y[fuel]``).
+    ignition_rise : float
+        Temperature rise above the entry value that counts as ignition, K.
+    rtol, atol : float
+        Integrator tolerances (on rho, u, T and the mass fractions).
+    n_out : int
+        Output stations (dense output, evenly spaced).
+
+    Returns
+    -------
+    CombustorResult
+
+    Raises
+    ------
+    ThermalChokeError
+        The frozen Mach number reaches 1 inside the duct (the location is in the message).
+    ConvergenceError
+        The integrator failed.
+
+    Notes
+    -----
+    The Jacobian handed to the Rosenbrock integrator is the complex-step Jacobian of the
+    right-hand side at the real part of the state (exact there, kinetics included). In a
+    complex-step run the same real Jacobian is used, so the step sequence and the linear
+    algebra are the real run's, and the imaginary part of the solution is the derivative of the
+    discrete solution with that iteration matrix held fixed: it agrees with the derivative of the
+    exact solution to the integration tolerance (tested against central differences).
+    """
+    from astpe_mdao.chemistry.stiff import solve_stiff
+
+    Y0 = np.asarray(entry["Y"])
+    T0, p0 = entry["T"], entry["p"]
+    W0 = 1.0 / np.sum(Y0 / gas.molecular_weights)
+    rho0 = p0 * W0 / (R_U * T0)
+    if "u" in entry:
+        u0 = entry["u"]
+    else:
+        cp = np.sum(Y0 * gas.cp_species(T0))
+        R = R_U / W0
+        u0 = entry["mach"] * np.sqrt(cp / (cp - R) * R * T0)
+    y0 = np.concatenate([[rho0, u0, T0], Y0])
+    m0 = frozen_mach(y0, gas)
+    if real(m0) <= 1.0:
+        raise ValueError(f"solve_combustor: entry frozen Mach {real(m0):.4f} is not supersonic")
+
+    def fun(x, y):
+        return rhs(x, y, gas, duct, additions, walls)
+
+    def jac(x, y):
+        yr = np.real(y)
+        n = len(yr)
+        J = np.empty((n, n))
+        for k in range(n):
+            e = np.zeros(n, dtype=complex)
+            e[k] = 1e-30j
+            J[:, k] = np.imag(fun(x, yr + e)) / 1e-30
+        return J
+
+    def choke(x, y):
+        return real(frozen_mach(y, gas)) - 1.0
+
+    choke.terminal = True
+    choke.direction = -1
+    x_eval = np.linspace(0.0, x_end, n_out)
+    # Mixing profiles have slope jumps at the injector and at the end of the mixing length:
+    # integrate piecewise between those stations so that no step straddles one.
+    breaks = sorted(
+        {0.0, real(x_end)}
+        | {real(a.x0) for a in additions if 0 < real(a.x0) < real(x_end)}
+        | {real(a.x0 + a.length) for a in additions if 0 < real(a.x0 + a.length) < real(x_end)}
+    )
+    xs, ys, nfev, njev, nst = [], [], 0, 0, 0
+    y = y0
+    for a, b in zip(breaks[:-1], breaks[1:], strict=True):
+        te = x_eval[(x_eval >= a) & (x_eval <= b)]
+        if len(te) == 0 or te[-1] < b:
+            te = np.append(te, b)
+        sol = solve_stiff(fun, jac, (a, b), y, rtol=rtol, atol=atol, t_eval=te, events=choke)
+        nfev, njev, nst = nfev + sol.n_fev, njev + sol.n_jev, nst + sol.n_steps
+        if sol.status == 1:
+            xc = real(sol.t_events[0][0])
+            raise ThermalChokeError(
+                f"thermal choking: the frozen Mach number reaches 1 at x = {xc:.4g} m of a "
+                f"{real(x_end):.4g} m combustor (the inlet would unstart)"
+            )
+        keep = slice(1, None) if xs else slice(None)
+        xs.append(np.asarray(sol.t)[keep])
+        ys.append(np.asarray(sol.y)[:, keep])
+        y = sol.y[:, -1]
+    x = np.concatenate(xs)
+    Ys = np.concatenate(ys, axis=1)
+    # Drop the break stations that were added to the output grid.
+    sel = np.isin(np.round(real(x), 12), np.round(x_eval, 12))
+    x, Ys = x[sel], Ys[:, sel]
+    p = np.array([_pressure(Ys[:, i], gas) for i in range(Ys.shape[1])])
+    mach = np.array([frozen_mach(Ys[:, i], gas) for i in range(Ys.shape[1])])
+    ye = Ys[:, -1]
+    A_e, _, _ = duct.geometry(x_end)
+    mdot_e = ye[0] * ye[1] * A_e
+    pe = _pressure(ye, gas)
+    ex = {
+        "rho": ye[0], "u": ye[1], "T": ye[2], "p": pe, "mach": mach[-1], "Y": ye[3:],
+        "mdot": mdot_e, "stream_thrust": mdot_e * ye[1] + pe * A_e,
+    }
+    T = Ys[2]
+    dT = np.gradient(real(T), real(x))
+    hot = real(T) > real(T0) + ignition_rise
+    ignition_x = float(real(x)[np.argmax(np.where(hot, dT, -np.inf))]) if hot.any() else None
+    eff = 0.0 * mdot_e
+    if fuel is not None:
+        inj = fuel_injected
+        if inj is None:
+            inj = sum(a.mdot * a.Y[fuel] for a in additions)
+        # Fuel that has mixed into the stream by the exit, minus what is left of it there.
+        mixed = 0.0 * mdot_e
+        for a in additions:
+            s_end = (x_end - a.x0) / a.length
+            s_end = cs_where(real(s_end) < 1.0, s_end, 1.0 + 0.0 * s_end)
+            mixed = mixed + a.mdot * a.Y[fuel] * a.profile(s_end)
+        eff = (mixed - mdot_e * ye[3 + fuel]) / inj
+    return CombustorResult(
+        x=x, rho=Ys[0], u=Ys[1], T=T, p=p, mach=mach, Y=Ys[3:], exit=ex,
+        ignition_x=ignition_x, combustion_efficiency=eff,
+        status="burning" if ignition_x is not None else "no ignition in the duct",
+        n_fev=nfev, n_jev=njev, n_steps=nst,
+    )

@@ -122,3 +122,25 @@ def test_velocity_equation_is_singular_at_the_frozen_sonic_point():
     # Friction accelerates subsonic flow and decelerates supersonic flow, without bound at M = 1.
     assert dus[0] > 0 > dus[1]
     assert min(abs(dus[0]), abs(dus[1])) > 1e3
+
+
+def test_mixture_gas_matches_cantera():
+    import cantera as ct
+
+    from astpe_mdao.chemistry.mechanism import load_mechanism
+    from astpe_mdao.vehicle.combustor import MixtureGas
+
+    gas = MixtureGas(load_mechanism("h2o2.yaml"))
+    sol = ct.Solution("h2o2.yaml")
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        T = rng.uniform(800, 2800)
+        Y = rng.uniform(0.01, 1.0, sol.n_species)
+        Y /= Y.sum()
+        sol.TPY = T, rng.uniform(2e4, 5e5), Y
+        h = gas.h_species(T)
+        assert np.sum(Y * h) == pytest.approx(sol.enthalpy_mass, rel=1e-10)
+        assert np.sum(Y * gas.cp_species(T)) == pytest.approx(sol.cp_mass, rel=1e-10)
+        w = gas.production(T, sol.density, Y)
+        ref = sol.net_production_rates * sol.molecular_weights
+        assert np.allclose(w, ref, rtol=1e-9, atol=1e-12 * np.max(np.abs(ref)))
