@@ -58,12 +58,12 @@ class PerfectGas:
         return np.array([R_U / self.R])
 
     def h_species(self, T):
-        """Specific enthalpy of each species, J/kg (c_p T)."""
-        return np.atleast_1d(self.gamma * self.R / (self.gamma - 1.0) * T)
+        """Specific enthalpy of each species, J/kg (c_p T), shape T.shape + (1,)."""
+        return np.asarray(self.gamma * self.R / (self.gamma - 1.0) * T)[..., None]
 
     def cp_species(self, T):
-        """Specific heat of each species, J/(kg K)."""
-        return np.atleast_1d(self.gamma * self.R / (self.gamma - 1.0) + 0.0 * T)
+        """Specific heat of each species, J/(kg K), shape T.shape + (1,)."""
+        return np.asarray(self.gamma * self.R / (self.gamma - 1.0) + 0.0 * T)[..., None]
 
     def production(self, T, rho, Y):
         """Mass production rates omega_k W_k, kg/(m^3 s): none (frozen)."""
@@ -89,7 +89,7 @@ class MixtureGas:
         """Specific enthalpy of each species (formation included), J/kg."""
         from astpe_mdao.chemistry.thermo import h_RT
 
-        return h_RT(self.mech, T) * R_U * T / self.mech.molecular_weights
+        return h_RT(self.mech, T) * (R_U * np.asarray(T))[..., None] / self.mech.molecular_weights
 
     def cp_species(self, T):
         """Specific heat of each species, J/(kg K)."""
@@ -184,15 +184,16 @@ class Walls:
     Pr: float = 0.72
 
 
-def rhs(x, y, gas, duct, additions=(), walls=Walls(), q_extra=None):
+def rhs(x, y, gas, duct, additions=(), walls=Walls(), q_extra=None, source=None):
     """d/dx of the state y = (rho, u, T, Y_1..Y_n) of the quasi-1-D reacting flow.
 
     Parameters
     ----------
     x : scalar
         Axial position, m.
-    y : ndarray (n + 3,)
-        Density [kg/m^3], velocity [m/s], temperature [K] and mass fractions.
+    y : ndarray (n + 3,) or (n + 3, B)
+        Density [kg/m^3], velocity [m/s], temperature [K] and mass fractions (B states at once
+        in the second form).
     gas : PerfectGas or mixture gas
         Provides ``molecular_weights``, ``h_species(T)``, ``cp_species(T)`` and
         ``production(T, rho, Y)`` (kg/(m^3 s) per species).
@@ -202,22 +203,32 @@ def rhs(x, y, gas, duct, additions=(), walls=Walls(), q_extra=None):
     q_extra : callable, optional
         ``q_extra(x)``: additional heat added to the gas per unit length, W/m (the Rayleigh-flow
         limit of the tests; a heat-release model otherwise).
+    source : ndarray (n,), optional
+        Chemical mass production omega_k W_k to use instead of the gas's own (held fixed: the
+        Jacobian's flow part is differentiated with it frozen).
 
     Returns
     -------
-    ndarray (n + 3,)
+    ndarray, the shape of ``y``
     """
+    y = np.asarray(y)
+    batch = y.ndim == 2  # (n + 3, B): B states at once (the Jacobian's columns)
+    col = (slice(None), None) if batch else (slice(None),)
+
+    def per_species(v):  # gas thermo returns T.shape + (K,): species first
+        return np.moveaxis(v, -1, 0) if batch else v
+
     rho, u, T = y[0], y[1], y[2]
     Y = y[3:]
-    W_k = gas.molecular_weights
+    W_k = gas.molecular_weights[col]
     A, dA, P = duct.geometry(x)
     mdot = rho * u * A
-    W = 1.0 / np.sum(Y / W_k)
+    W = 1.0 / np.sum(Y / W_k, axis=0)
     R = R_U / W
     p = rho * R * T
-    h_k = gas.h_species(T)
-    cp = np.sum(Y * gas.cp_species(T))
-    h = np.sum(Y * h_k)
+    h_k = per_species(gas.h_species(T))
+    cp = np.sum(Y * per_species(gas.cp_species(T)), axis=0)
+    h = np.sum(Y * h_k, axis=0)
     # Sources: mass addition, its momentum and total enthalpy, wall friction and heat.
     m_add = 0.0 * rho
     mom = 0.0 * rho
@@ -225,11 +236,11 @@ def rhs(x, y, gas, duct, additions=(), walls=Walls(), q_extra=None):
     sp = 0.0 * Y
     for a in additions:
         r = a.rate(x)
-        h0_inj = np.sum(a.Y * gas.h_species(a.T + 0.0 * T)) + 0.5 * a.u_axial**2
+        h0_inj = np.sum(a.Y * gas.h_species(a.T)) + 0.5 * a.u_axial**2
         m_add = m_add + r
         mom = mom - r * (u - a.u_axial)
         en = en + r * (h0_inj - h - 0.5 * u * u)
-        sp = sp + r * (a.Y - Y)
+        sp = sp + r * (a.Y[col] - Y)
     tau = 0.5 * walls.cf * rho * u * u
     mom = mom - tau * P
     if walls.T_wall is not None:
@@ -240,16 +251,73 @@ def rhs(x, y, gas, duct, additions=(), walls=Walls(), q_extra=None):
         en = en + q_w * P
     if q_extra is not None:
         en = en + q_extra(x)
-    dY = (sp + A * gas.production(T, rho, Y)) / mdot
-    dW = -W * W * np.sum(dY / W_k)
+    if source is not None:
+        S = np.asarray(source)[col]
+    elif batch:
+        S = np.stack([gas.production(T[b], rho[b], Y[:, b]) for b in range(y.shape[1])], axis=1)
+    else:
+        S = gas.production(T, rho, Y)
+    dY = (sp + A * S) / mdot
+    dW = -W * W * np.sum(dY / W_k, axis=0)
     F = mom / A
-    E = en / mdot - np.sum(h_k * dY)
+    E = en / mdot - np.sum(h_k * dY, axis=0)
     gam_f = cp / (cp - R)
     coef = rho * (u * u - gam_f * R * T) / (gam_f * u)
     du = (F - p * (m_add / mdot - dA / A + E / (cp * T) - dW / W)) / coef
     dT = (E - u * du) / cp
     drho = rho * (m_add / mdot - du / u - dA / A)
+    if batch:
+        return np.concatenate([drho[None], du[None], dT[None], dY], axis=0)
     return np.concatenate([[drho, du, dT], dY])
+
+
+def combustor_jacobian(x, y, gas, duct, additions=(), walls=Walls()):
+    """Exact Jacobian d(rhs)/dy at a real state, by the chain rule through the chemistry.
+
+    The right-hand side depends on the chemical source S_k = omega_k W_k only through
+    dY_k/dx = (... + A S_k) / mdot, and linearly. So J = J_flow + (dG/dY') (A / mdot) dS/dy:
+    J_flow is the complex-step Jacobian of :func:`rhs` with S held fixed (the flow algebra and
+    thermo only, cheap); dG/dY' follows in closed form from the velocity equation (below); and
+    dS/dy is the analytic kinetics Jacobian (:func:`astpe_mdao.chemistry.kinetics.
+    mass_source_jacobian` at constant density). For a frozen gas the chemistry term vanishes.
+    """
+    y = np.real(y)
+    n = len(y)
+    K = n - 3
+    S = np.real(gas.production(y[2], y[0], y[3:]))
+    # All n complex-step columns in one batched evaluation.
+    yb = y[:, None] + 1e-30j * np.eye(n)
+    J = np.imag(rhs(x, yb, gas, duct, additions, walls, source=S)) / 1e-30
+    if not hasattr(gas, "mech") or gas.frozen:
+        return J
+    from astpe_mdao.chemistry.kinetics import mass_source, mass_source_jacobian
+
+    rho, u, T, Y = y[0], y[1], y[2], y[3:]
+    Wk = gas.molecular_weights
+    A, _, _ = duct.geometry(x)
+    mdot = rho * u * A
+    W = 1.0 / np.sum(Y / Wk)
+    R = R_U / W
+    p = rho * R * T
+    h_k = gas.h_species(T)
+    cp = np.sum(Y * gas.cp_species(T))
+    gam_f = cp / (cp - R)
+    coef = rho * (u * u - gam_f * R * T) / (gam_f * u)
+    # d(du, dT, drho, dY)/d(dY_k): the velocity equation's dependence on E and W'/W.
+    ddu = -(p / coef) * (-h_k / (cp * T) + W / Wk)
+    M = np.zeros((n, K))
+    M[1] = ddu
+    M[2] = (-h_k - u * ddu) / cp
+    M[0] = -rho / u * ddu
+    M[3:] = np.eye(K)
+    # dS/dy with S = rho Ydot(T, rho, Y).
+    dYdT, dYdY, dYdrho = mass_source_jacobian(gas.mech, T, rho, Y)
+    Ydot = mass_source(gas.mech, T, rho, Y)
+    dS = np.zeros((K, n))
+    dS[:, 0] = Ydot + rho * dYdrho
+    dS[:, 2] = rho * dYdT
+    dS[:, 3:] = rho * dYdY
+    return J + M @ ((A / mdot) * dS)
 
 
 def frozen_mach(y, gas):
@@ -364,12 +432,11 @@ def solve_combustor(
 
     Notes
     -----
-    The Jacobian handed to the Rosenbrock integrator is the complex-step Jacobian of the
-    right-hand side at the real part of the state (exact there, kinetics included). In a
-    complex-step run the same real Jacobian is used, so the step sequence and the linear
-    algebra are the real run's, and the imaginary part of the solution is the derivative of the
-    discrete solution with that iteration matrix held fixed: it agrees with the derivative of the
-    exact solution to the integration tolerance (tested against central differences).
+    The Jacobian handed to the Rosenbrock integrator is :func:`combustor_jacobian` at the real
+    part of the state (exact there). In a complex-step run the same real Jacobian is used, so
+    the step sequence and the linear algebra are the real run's, and the imaginary part of the
+    solution is the derivative of the discrete solution with that iteration matrix held fixed:
+    it agrees with the derivative of the exact solution to the integration tolerance.
     """
     from astpe_mdao.chemistry.stiff import solve_stiff
 
@@ -392,14 +459,7 @@ def solve_combustor(
         return rhs(x, y, gas, duct, additions, walls)
 
     def jac(x, y):
-        yr = np.real(y)
-        n = len(yr)
-        J = np.empty((n, n))
-        for k in range(n):
-            e = np.zeros(n, dtype=complex)
-            e[k] = 1e-30j
-            J[:, k] = np.imag(fun(x, yr + e)) / 1e-30
-        return J
+        return combustor_jacobian(x, np.real(y), gas, duct, additions, walls)
 
     def choke(x, y):
         return real(frozen_mach(y, gas)) - 1.0

@@ -71,3 +71,20 @@ def test_cold_entry_does_not_ignite(setup):
     r = run(setup, T0=600.0)
     assert r.status == "no ignition in the duct" and r.ignition_x is None
     assert r.combustion_efficiency < 0.01
+
+
+def test_chain_rule_jacobian_is_the_complex_step_jacobian(setup):
+    from astpe_mdao.vehicle.combustor import combustor_jacobian, rhs
+
+    gas, names, Y, Yf = setup
+    duct = Duct(np.array([0.0, 1.0]), np.array([0.05, 0.08]), 0.1)
+    Yr = 0.7 * Y + 0.3 * np.full(len(Y), 1.0 / len(Y))
+    y = np.concatenate([[0.3, 1500.0, 1800.0], Yr])
+    add = MassAddition(0.0, 1.0, 0.02, Yf, 300.0, 1000.0, lambda s: s, lambda s: 1.0 + 0 * s)
+    walls = Walls(cf=0.003, T_wall=900.0)
+    J = combustor_jacobian(0.4, y, gas, duct, (add,), walls)
+    n = len(y)
+    Jc = np.array([np.imag(rhs(0.4, y + 1e-30j * np.eye(n)[k], gas, duct, (add,), walls))
+                   / 1e-30 for k in range(n)]).T
+    scale = np.max(np.abs(Jc), axis=1, keepdims=True)
+    assert np.all(np.abs(J - Jc) <= 1e-9 * scale)
