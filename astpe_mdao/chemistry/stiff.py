@@ -386,6 +386,7 @@ def solve_stiff(fun, jac, t_span, y0, *, rtol=1e-6, atol=1e-12, first_step=None,
                    and np.array_equal(e_w, np.eye(s)[-1]))
         inv_q = 1.0 / tab.q
         eye = np.eye(n, dtype=dtype)
+        eye_r = np.eye(n)
         K = np.empty((s, n), dtype)
         rows = [K[i] for i in range(s)]
         k_heads = [K[:i] for i in range(s)]
@@ -427,10 +428,16 @@ def solve_stiff(fun, jac, t_span, y0, *, rtol=1e-6, atol=1e-12, first_step=None,
                     raise ConvergenceError(
                         f"stiff solver: step size underflow at t={t:.10g} (step h={h:.3g}); "
                         "repeated error-test failures, non-finite f or singular matrix")
-                # G^T = I/(h gamma) - J^T in C order, i.e. G in Fortran order (no copy in getrf)
-                Gt = eye * (1.0 / (h * gamma))
+                # G^T = I/(h gamma) - J^T in C order, i.e. G in Fortran order (no copy in getrf).
+                # A real Jacobian in a complex run (the caller evaluates it at the real state):
+                # factor G in real arithmetic and solve the real and imaginary parts with the
+                # same real LU, so the real part follows the real run's arithmetic exactly (a
+                # complex LU rounds differently, which in very stiff problems changes the step
+                # sequence).
+                split = cplx and np.isrealobj(J)
+                Gt = (eye_r if split else eye) * (1.0 / (h * gamma))
                 Gt -= J.T
-                lu, piv, info = getrf(Gt.T, overwrite_a=True)
+                lu, piv, info = (dgetrf if split else getrf)(Gt.T, overwrite_a=True)
                 nlu += 1
                 ok = info == 0
                 if ok:
@@ -449,7 +456,11 @@ def solve_stiff(fun, jac, t_span, y0, *, rtol=1e-6, atol=1e-12, first_step=None,
                             np.add(r2[1], fi, out=ki)
                         if ft is not None and gam_i[i] != 0.0:
                             ki += (h * gam_i[i]) * ft
-                        x = getrs(lu, piv, ki, overwrite_b=True)[0]
+                        if split:
+                            xr = dgetrs(lu, piv, np.column_stack((ki.real, ki.imag)))[0]
+                            x = xr[:, 0] + 1j * xr[:, 1]
+                        else:
+                            x = getrs(lu, piv, ki, overwrite_b=True)[0]
                         if inplace is None:
                             inplace = np.shares_memory(x, K)
                         if not inplace:

@@ -477,9 +477,9 @@ def solve_combustor(
     xs, ys, nfev, njev, nst = [], [], 0, 0, 0
     y = y0
     for a, b in zip(breaks[:-1], breaks[1:], strict=True):
-        te = x_eval[(x_eval >= a) & (x_eval <= b)]
-        if len(te) == 0 or te[-1] < b:
-            te = np.append(te, b)
+        # Every segment reports its own start and end (the start duplicates the previous end
+        # and is dropped below), plus the output stations strictly inside it.
+        te = np.concatenate([[a], x_eval[(x_eval > a) & (x_eval < b)], [b]])
         sol = solve_stiff(fun, jac, (a, b), y, rtol=rtol, atol=atol, t_eval=te, events=choke)
         nfev, njev, nst = nfev + sol.n_fev, njev + sol.n_jev, nst + sol.n_steps
         if sol.status == 1:
@@ -494,9 +494,10 @@ def solve_combustor(
         y = sol.y[:, -1]
     x = np.concatenate(xs)
     Ys = np.concatenate(ys, axis=1)
-    # Drop the break stations that were added to the output grid.
-    sel = np.isin(np.round(real(x), 12), np.round(x_eval, 12))
-    x, Ys = x[sel], Ys[:, sel]
+    # One output per requested station: the nearest computed station (the break stations
+    # added to the grid coincide with a requested one to rounding, or are dropped).
+    sel = np.array([int(np.argmin(np.abs(real(x) - xe))) for xe in x_eval])
+    x, Ys = x_eval.astype(float), Ys[:, sel]
     p = np.array([_pressure(Ys[:, i], gas) for i in range(Ys.shape[1])])
     mach = np.array([frozen_mach(Ys[:, i], gas) for i in range(Ys.shape[1])])
     ye = Ys[:, -1]
@@ -528,4 +529,126 @@ def solve_combustor(
         ignition_x=ignition_x, combustion_efficiency=eff,
         status="burning" if ignition_x is not None else "no ignition in the duct",
         n_fev=nfev, n_jev=njev, n_steps=nst,
+    )
+
+
+#: Air by volume, AIAA 2010-1122 ("78 % nitrogen, 21 % oxygen and 1 % argon by volume").
+AIR = {"N2": 0.78, "O2": 0.21, "AR": 0.01}
+
+
+def air_mass_fractions(mech, air=None):
+    """Mass fractions of air in ``mech``'s species; a species the mechanism lacks (argon in the
+    Kundu and Jachimowski mechanisms) is counted as N2, the inert that stands in for it."""
+    air = dict(AIR if air is None else air)
+    names = list(mech.species_names)
+    X = np.zeros(len(names))
+    for sp, x in air.items():
+        key = sp if sp in names else sp.upper() if sp.upper() in names else None
+        if key is None:
+            if "N2" not in names:
+                raise ValueError(f"air species {sp!r} is not in the mechanism and no N2 to lump")
+            key = "N2"
+        X[names.index(key)] += x
+    Y = X * mech.molecular_weights
+    return Y / Y.sum()
+
+
+def stoichiometric_fuel_air_ratio(mech, fuel, Y_air):
+    """Mass of fuel per mass of air for complete combustion to CO2, H2O (and N2)."""
+    names = list(mech.species_names)
+    el = list(mech.element_names)
+    comp = mech.composition[names.index(fuel)]
+
+    def n(e):
+        return comp[el.index(e)] if e in el else 0.0
+
+    o2_per_fuel = n("C") + 0.25 * n("H") - 0.5 * n("O")  # kmol O2 per kmol fuel
+    if o2_per_fuel <= 0:
+        raise ValueError(f"{fuel!r} needs no oxygen: not a fuel")
+    y_o2 = Y_air[names.index("O2")]
+    w_o2 = mech.molecular_weights[names.index("O2")]
+    return mech.molecular_weights[names.index(fuel)] * y_o2 / (o2_per_fuel * w_o2)
+
+
+@dataclass(frozen=True)
+class CombustorSpec:
+    """A two-dimensional scramjet combustor with one fuel injector (the paper's Figure 9 model).
+
+    Lengths in m, angles in rad. The duct has constant width; its height is constant over
+    ``constant_length`` and grows linearly to ``area_ratio`` times the entry height over
+    ``expanding_length``. Fuel enters at ``injector_x`` with static temperature ``fuel_T`` and
+    speed ``fuel_speed`` at ``injection_angle`` to the axis (its axial momentum is
+    ``fuel_speed cos(angle)``), mixing by ``profile`` over ``mixing_length`` to the fraction
+    ``mixing_efficiency``.
+    """
+
+    mechanism: str = "kundu_jeta.yaml"
+    fuel: str = "C12H23"
+    width: float = 0.1
+    entry_height: float = 0.05
+    constant_length: float = 0.75
+    expanding_length: float = 0.75
+    injector_x: float = 0.05
+    mixing_length: float = 0.5
+    mixing_efficiency: float = 0.9
+    profile: str = "rogers"
+    injection_angle: float = 0.0
+    fuel_T: float = 300.0
+    fuel_speed: float = 300.0
+    cf: float = 0.002
+    T_wall: float | None = 1000.0
+
+
+def run_combustor(spec, p_in, T_in, M_in, phi, area_ratio, mixing_length=None,
+                  mixing_efficiency=None, rtol=1e-6, atol=1e-10, n_out=101):
+    """Solve ``spec`` at an entry state and equivalence ratio; all arguments may be complex.
+
+    Returns
+    -------
+    CombustorResult
+    """
+    from astpe_mdao.chemistry.mechanism import load_mechanism
+    from astpe_mdao.vehicle import mixing
+
+    mech = load_mechanism(spec.mechanism)
+    gas = MixtureGas(mech)
+    names = list(mech.species_names)
+    if spec.fuel not in names:
+        raise ValueError(f"fuel {spec.fuel!r} is not a species of {spec.mechanism}")
+    Y = air_mass_fractions(mech)
+    Yf = np.zeros(len(names))
+    Yf[names.index(spec.fuel)] = 1.0
+    h0 = spec.entry_height
+    L = spec.constant_length + spec.expanding_length
+    duct = Duct(
+        np.array([0.0, spec.constant_length, L]),
+        np.array([h0 + 0.0 * area_ratio, h0 + 0.0 * area_ratio, h0 * area_ratio]),
+        spec.width,
+    )
+    W = 1.0 / np.sum(Y / mech.molecular_weights)
+    rho = p_in * W / (R_U * T_in)
+    cp = np.sum(Y * gas.cp_species(T_in))
+    R = R_U / W
+    u = M_in * np.sqrt(cp / (cp - R) * R * T_in)
+    mdot_fuel = phi * stoichiometric_fuel_air_ratio(mech, spec.fuel, Y) * rho * u * h0 * spec.width
+    lm = spec.mixing_length if mixing_length is None else mixing_length
+    eta = spec.mixing_efficiency if mixing_efficiency is None else mixing_efficiency
+    if spec.profile == "rogers":
+        prof = mixing.rogers
+    elif spec.profile == "northam_anderson":
+        def prof(s):
+            return mixing.northam_anderson(s, spec.injection_angle)
+    elif spec.profile == "linear":
+        prof = mixing.linear
+    else:
+        raise ValueError(f"profile must be rogers, northam_anderson or linear: {spec.profile!r}")
+    add = MassAddition(
+        spec.injector_x, lm, eta * mdot_fuel, Yf, spec.fuel_T,
+        spec.fuel_speed * np.cos(spec.injection_angle),
+        lambda s: prof(s)[0], lambda s: prof(s)[1],
+    )
+    return solve_combustor(
+        gas, duct, {"p": p_in, "T": T_in, "u": u, "Y": Y}, L, additions=(add,),
+        walls=Walls(cf=spec.cf, T_wall=spec.T_wall), fuel=names.index(spec.fuel),
+        fuel_injected=mdot_fuel, rtol=rtol, atol=atol, n_out=n_out,
     )

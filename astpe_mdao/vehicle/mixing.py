@@ -52,14 +52,23 @@ def _cap_point():
 S_CAP = _cap_point()
 
 
+#: Below this s the Rogers profile is continued linearly to 0: its s^0.63 law has an infinite
+#: slope at the injector, which no integrator can step through (the mass it moves is < 0.4 %).
+S_LIN = 1e-4
+
+
 def rogers(s):
     """Rogers mixed fraction (reconstructed eq. 14) and its slope d eta / ds at s in (0, 1]."""
     s = np.asarray(s)
     pos = real(s) > 0.0
-    sc = cs_where(pos, s, 1.0 + 0.0 * s)
+    lin = real(s) < S_LIN
+    sc = cs_where(pos & ~lin, s, 0.5 + 0.0 * s)
     cap = real(s) >= S_CAP
-    eta = cs_where(pos, cs_where(cap, 1.0 + 0.0 * s, _rogers_raw(sc)), 0.0 * s)
-    slope = cs_where(pos & ~cap, _rogers_slope(sc), 0.0 * s)
+    e_lin = _rogers_raw(S_LIN) / S_LIN
+    eta = cs_where(cap, 1.0 + 0.0 * s, cs_where(lin, e_lin * s, _rogers_raw(sc)))
+    eta = cs_where(pos, eta, 0.0 * s)
+    slope = cs_where(lin, e_lin + 0.0 * s, _rogers_slope(sc))
+    slope = cs_where(pos & ~cap, slope, 0.0 * s)
     return eta, slope
 
 
