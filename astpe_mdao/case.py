@@ -23,7 +23,7 @@ from typing import Any
 
 from openmdao.utils.units import convert_units, is_compatible, valid_units
 
-STUDIES = ("inlet", "sem_aero")
+STUDIES = ("inlet", "sem_aero", "combustor")
 DRIVERS = ("none", "doe", "optimize")
 OPTIMIZERS = ("SLSQP", "COBYLA", "trust-constr")
 _REQUIRED = object()
@@ -155,7 +155,52 @@ SEM_KEYS = {
 STUDY_VEHICLE = {
     "inlet": ("inlet",),
     "sem_aero": ("forebody", "engine", "upper", "control", "aero"),
+    "combustor": ("combustor",),
 }
+
+#: Top-level sections a study does not read (they must be absent from its case files).
+STUDY_UNUSED = {"combustor": ("flight", "atmosphere")}
+
+
+def _combustor_schema():
+    q = _q
+    return {
+        "mechanism": Field(
+            "str",
+            "Cantera YAML mechanism: a file in astpe_mdao/chemistry/mechanisms/, Cantera's data "
+            "path, or a path.",
+            "kundu_jeta.yaml",
+        ),
+        "fuel": Field("str", "Fuel species of the mechanism.", "C12H23"),
+        "entry_pressure": q("Entry static pressure.", "Pa", _REQUIRED, 1.0e3, 1.0e7,
+                            lo_open=True),
+        "entry_temperature": q("Entry static temperature.", "K", _REQUIRED, 300.0, 3000.0),
+        "entry_mach": q("Entry frozen Mach number (supersonic).", "", _REQUIRED, 1.0, 6.0,
+                        lo_open=True),
+        "phi": q("Fuel equivalence ratio.", "", _REQUIRED, 0.0, 3.0, lo_open=True),
+        "width": q("Duct width.", "m", 0.1, 0.0, 10.0, lo_open=True),
+        "entry_height": q("Duct height at the entry.", "m", 0.05, 0.0, 10.0, lo_open=True),
+        "constant_length": q("Constant-area length (isolator/combustor).", "m", 0.75, 0.0, 20.0),
+        "expanding_length": q("Linearly expanding length.", "m", 0.75, 0.0, 20.0,
+                              lo_open=True),
+        "area_ratio": q("Exit over entry area.", "", 2.0, 1.0, 10.0),
+        "injector_x": q("Injector station from the entry.", "m", 0.05, 0.0, 20.0),
+        "mixing_length": q("Mixing length.", "m", 0.5, 0.0, 20.0, lo_open=True),
+        "mixing_efficiency": q("Mixed fraction of the fuel at the end of the mixing length.",
+                               "", 0.9, 0.0, 1.0, lo_open=True),
+        "profile": Field("str", "Mixing profile.", "rogers",
+                         choices=("rogers", "northam_anderson", "linear")),
+        "injection_angle": q("Injection angle to the axis.", "rad", 0.0, 0.0, 90 * DEG,
+                             shown="deg"),
+        "fuel_temperature": q("Fuel static temperature at injection.", "K", 300.0, 50.0, 2000.0),
+        "fuel_speed": q("Fuel injection speed.", "m/s", 300.0, 0.0, 3000.0),
+        "skin_friction": Field("float", "Wall skin-friction coefficient C_f.", 0.002, lo=0.0,
+                               hi=0.05),
+        "wall_temperature": q("Wall temperature (heat transfer by Reynolds analogy).", "K",
+                              1000.0, 100.0, 4000.0),
+        "rtol": Field("float", "Integrator relative tolerance.", 1e-6, lo=1e-12, hi=1e-2),
+        "n_out": Field("int", "Profile output stations.", 101, lo=3, hi=10001),
+    }
 
 
 def _sem_schema():
@@ -261,6 +306,7 @@ SCHEMA = {
             ),
         },
         **_sem_schema(),
+        "combustor": _combustor_schema(),
     },
     "driver": {
         "type": Field(
@@ -325,6 +371,17 @@ INPUTS["sem_aero"] = {
     },
 }
 
+_CB = SCHEMA["vehicle"]["combustor"]
+INPUTS["combustor"] = {
+    "p_in": ("vehicle.combustor.entry_pressure", _CB["entry_pressure"]),
+    "T_in": ("vehicle.combustor.entry_temperature", _CB["entry_temperature"]),
+    "M_in": ("vehicle.combustor.entry_mach", _CB["entry_mach"]),
+    "phi": ("vehicle.combustor.phi", _CB["phi"]),
+    "area_ratio": ("vehicle.combustor.area_ratio", _CB["area_ratio"]),
+    "mixing_length": ("vehicle.combustor.mixing_length", _CB["mixing_length"]),
+    "mixing_efficiency": ("vehicle.combustor.mixing_efficiency", _CB["mixing_efficiency"]),
+}
+
 #: Outputs a study may use as objective or constraint: name -> SI units (and docs).
 OUTPUTS = {
     "inlet": {
@@ -362,6 +419,14 @@ OUTPUTS = {
         "planform_area": ("m**2", "planform (reference) area"),
         "capture_height": ("m", "inlet capture height"),
         "length": ("m", "vehicle length"),
+    },
+    "combustor": {
+        "p_exit": ("Pa", "exit static pressure"),
+        "T_exit": ("K", "exit static temperature"),
+        "M_exit": ("", "exit frozen Mach number"),
+        "stream_thrust_exit": ("N", "exit stream thrust"),
+        "combustion_efficiency": ("", "fuel burned over fuel injected"),
+        "M_min": ("", "smallest frozen Mach number in the duct"),
     },
 }
 
@@ -583,6 +648,10 @@ def loads_case(text, path="<string>"):
                 )
     schema = dict(SCHEMA)
     schema["vehicle"] = {k: v for k, v in SCHEMA["vehicle"].items() if k in used}
+    for sec in STUDY_UNUSED.get(case_sec["study"], ()):
+        if sec in raw:
+            raise ld.err(sec, None, f"section not used by study '{case_sec['study']}'")
+        del schema[sec]
     data = ld.section("", raw, schema, extra=())
     data["driver"].update(_driver_tables(ld, raw.get("driver", {}), data))
     if not data["case"]["name"]:
@@ -594,6 +663,8 @@ def loads_case(text, path="<string>"):
             "1 to 80 letters, digits, '_', '-' or '.' (it names the output folder)",
         )
     _check_study(ld, data)
+    for sec in STUDY_UNUSED.get(data["case"]["study"], ()):
+        data[sec] = {}
     ns = {k: _namespace(v) for k, v in data.items() if k != "case"}
     return Case(
         path=Path(str(path)),
@@ -721,8 +792,53 @@ def _sem_key(name):
     return "vehicle"
 
 
+def combustor_spec(vehicle):
+    """:class:`~astpe_mdao.vehicle.combustor.CombustorSpec` from a validated ``vehicle`` dict."""
+    from astpe_mdao.vehicle.combustor import CombustorSpec
+
+    c = vehicle["combustor"]
+    return CombustorSpec(
+        mechanism=c["mechanism"],
+        fuel=c["fuel"],
+        width=c["width"],
+        entry_height=c["entry_height"],
+        constant_length=c["constant_length"],
+        expanding_length=c["expanding_length"],
+        injector_x=c["injector_x"],
+        mixing_length=c["mixing_length"],
+        mixing_efficiency=c["mixing_efficiency"],
+        profile=c["profile"],
+        injection_angle=c["injection_angle"],
+        fuel_T=c["fuel_temperature"],
+        fuel_speed=c["fuel_speed"],
+        cf=c["skin_friction"],
+        T_wall=c["wall_temperature"],
+    )
+
+
 def _check_study(ld, data):
     """Feasibility checks that need a (cheap) model evaluation before anything is run."""
+    if data["case"]["study"] == "combustor":
+        from astpe_mdao.chemistry.mechanism import load_mechanism
+
+        c = data["vehicle"]["combustor"]
+        try:
+            mech = load_mechanism(c["mechanism"])
+        except Exception as exc:  # Cantera raises its own error types for unreadable files
+            raise ld.err(
+                "vehicle.combustor.mechanism", c["mechanism"],
+                f"cannot load the mechanism ({exc.__class__.__name__}: {str(exc)[:200]})",
+            ) from None
+        if c["fuel"] not in mech.species_names:
+            raise ld.err("vehicle.combustor.fuel", c["fuel"],
+                         f"not a species of {c['mechanism']}: {', '.join(mech.species_names)}")
+        if "O2" not in mech.species_names or "N2" not in mech.species_names:
+            raise ld.err("vehicle.combustor.mechanism", c["mechanism"],
+                         "the mechanism needs O2 and N2 for the air")
+        if c["injector_x"] >= c["constant_length"] + c["expanding_length"]:
+            raise ld.err("vehicle.combustor.injector_x", c["injector_x"],
+                         "must lie inside the duct (before constant_length + expanding_length)")
+        return
     if data["case"]["study"] == "sem_aero":
         from astpe_mdao.errors import AstpeAnalysisError
         from astpe_mdao.vehicle.geometry import build_geometry

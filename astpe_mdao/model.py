@@ -105,10 +105,37 @@ class SEMAeroStudy(om.Group):
             self.connect("x_centroid", "x_mrp")
 
 
+class CombustorStudy(om.Group):
+    """The UCDA scramjet combustor alone at a given entry state (study ``combustor``)."""
+
+    def initialize(self):
+        self.options.declare("case", desc="validated astpe_mdao.case.Case", recordable=False)
+
+    def setup(self):
+        from astpe_mdao.case import INPUTS, combustor_spec
+        from astpe_mdao.components.combustor import Combustor
+
+        case = self.options["case"]
+        c = case.vehicle.combustor
+        design = om.IndepVarComp()
+        units = {"p_in": "Pa", "T_in": "K", "mixing_length": "m"}
+        for name, (key, field) in INPUTS["combustor"].items():
+            value = getattr(c, key.rsplit(".", 1)[1])
+            design.add_output(name, value, units=units.get(name, "unitless"), desc=field.doc)
+        self.add_subsystem("design", design, promotes=["*"])
+        self.add_subsystem(
+            "combustor",
+            Combustor(spec=combustor_spec(case.data["vehicle"]), n_out=c.n_out, rtol=c.rtol),
+            promotes=["*"],
+        )
+
+
 def build_model(case):
     """The model group for ``case.study``."""
     if case.study == "inlet":
         return InletStudy(case=case)
     if case.study == "sem_aero":
         return SEMAeroStudy(case=case)
+    if case.study == "combustor":
+        return CombustorStudy(case=case)
     raise ValueError(f"unknown study {case.study!r}")  # unreachable: the case loader checks it

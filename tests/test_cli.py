@@ -200,3 +200,24 @@ def test_sem_sweep_case_runs(tmp_path, capsys):
     out = tmp_path / "sw"
     assert main(["run", str(_write(tmp_path, text, "sem_aero_sweep.toml")), "--out", str(out)]) == 0
     assert (out / "plots" / "doe_responses.png").exists()
+
+
+def test_combustor_case_runs_and_plots(tmp_path, capsys):
+    text = (ROOT / "cases" / "combustor_jeta.toml").read_text().replace("n_out = 151", "n_out = 31")
+    out = tmp_path / "cb"
+    assert main(["run", str(_write(tmp_path, text, "combustor_jeta.toml")), "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "ok"
+    assert summary["values"]["M_min"]["value"] > 1.0
+    assert (out / "plots" / "combustor_profiles.png").exists()
+
+
+def test_combustor_case_errors_name_the_key(tmp_path):
+    text = (ROOT / "cases" / "combustor_jeta.toml").read_text().replace('fuel = "C12H23"',
+                                                                        'fuel = "CH4"')
+    r = subprocess.run(
+        [sys.executable, "-m", "astpe_mdao.cli", "check", str(_write(tmp_path, text, "c.toml"))],
+        capture_output=True, text=True,
+    )
+    assert r.returncode == 2
+    assert "vehicle.combustor.fuel" in r.stderr and "CH4" in r.stderr

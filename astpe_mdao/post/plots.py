@@ -185,6 +185,15 @@ def write_plots(case, db_path, plots_dir, values):
             written.append(p)
         except AstpeAnalysisError:
             pass  # the flight point itself failed; its reason is in the summary
+    if case.study == "combustor":
+        from astpe_mdao.post.combustor_plots import combustor_profiles
+
+        p = plots_dir / "combustor_profiles.png"
+        try:
+            combustor_profiles(case, values, p)
+            written.append(p)
+        except AstpeAnalysisError:
+            pass  # thermal choking: the reason is in the summary
     if case.driver.type != "none" and Path(db_path).exists():
         import openmdao.api as om
 

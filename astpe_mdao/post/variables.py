@@ -5,7 +5,11 @@
 
 from pathlib import Path
 
-CASES = {"inlet": "inlet_mach7.toml", "sem_aero": "sem_aero.toml"}
+CASES = {
+    "inlet": "inlet_mach7.toml",
+    "sem_aero": "sem_aero.toml",
+    "combustor": "combustor_jeta.toml",
+}
 
 
 def variables_markdown(root=None):

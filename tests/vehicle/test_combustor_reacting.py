@@ -88,3 +88,4 @@ def test_chain_rule_jacobian_is_the_complex_step_jacobian(setup):
                    / 1e-30 for k in range(n)]).T
     scale = np.max(np.abs(Jc), axis=1, keepdims=True)
     assert np.all(np.abs(J - Jc) <= 1e-9 * scale)
+

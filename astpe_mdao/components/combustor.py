@@ -1,0 +1,90 @@
+"""OpenMDAO component of the UCDA scramjet combustor (physics in astpe_mdao.vehicle.combustor).
+
+The partials are complex step through the whole reacting-flow solve (the Rosenbrock integrator
+carries the perturbation; DESIGN.md section 4): one complex solve per input.
+"""
+
+import numpy as np
+import openmdao.api as om
+
+from astpe_mdao.vehicle.combustor import CombustorSpec, run_combustor
+
+#: Scalar outputs: name -> (units, desc).
+_SCALARS = {
+    "p_exit": ("Pa", "combustor exit static pressure"),
+    "T_exit": ("K", "combustor exit static temperature"),
+    "M_exit": ("unitless", "combustor exit frozen Mach number"),
+    "u_exit": ("m/s", "combustor exit velocity"),
+    "mdot_exit": ("kg/s", "combustor exit mass flow"),
+    "stream_thrust_exit": ("N", "combustor exit stream thrust mdot u + p A"),
+    "combustion_efficiency": ("unitless", "fuel burned over fuel injected"),
+    "M_min": ("unitless", "smallest frozen Mach number in the duct (thermal-choking margin)"),
+    "ignition_x": ("m", "ignition station (largest dT/dx after a 100 K rise; -1 if none)"),
+}
+
+
+class Combustor(om.ExplicitComponent):
+    """Quasi-1-D finite-rate scramjet combustor (AIAA 2010-1122 eqs. 2-15)."""
+
+    def initialize(self):
+        self.options.declare("spec", types=CombustorSpec, desc="combustor definition")
+        self.options.declare("n_out", types=int, default=61, lower=3, desc="profile stations")
+        self.options.declare("rtol", types=float, default=1e-6, desc="integrator tolerance")
+
+    def setup(self):
+        n = self.options["n_out"]
+        spec = self.options["spec"]
+        self.add_input("p_in", 1.0e5, units="Pa", desc="combustor entry static pressure")
+        self.add_input("T_in", 1500.0, units="K", desc="combustor entry static temperature")
+        self.add_input("M_in", 2.1, units="unitless", desc="combustor entry frozen Mach number")
+        self.add_input("phi", 0.8, units="unitless", desc="fuel equivalence ratio")
+        self.add_input("area_ratio", 2.0, units="unitless", desc="combustor exit/entry area")
+        self.add_input(
+            "mixing_length", spec.mixing_length, units="m", desc="fuel mixing length"
+        )
+        self.add_input(
+            "mixing_efficiency",
+            spec.mixing_efficiency,
+            units="unitless",
+            desc="mixed fraction of the fuel at the end of the mixing length",
+        )
+        for name, (units, desc) in _SCALARS.items():
+            self.add_output(name, 0.0, units=units, desc=desc)
+        self.add_output("x_profile", np.zeros(n), units="m", desc="profile stations")
+        self.add_output("M_profile", np.zeros(n), units="unitless", desc="frozen Mach number")
+        self.add_output("p_profile", np.zeros(n), units="Pa", desc="static pressure")
+        self.add_output("T_profile", np.zeros(n), units="K", desc="static temperature")
+        self.declare_partials("*", "*", method="cs")
+        # Discrete outputs carry no derivative.
+        self.declare_partials(["ignition_x", "x_profile"], "*", dependent=False)
+
+    def compute(self, inputs, outputs):
+        o = self.options
+        r = run_combustor(
+            o["spec"],
+            inputs["p_in"][0],
+            inputs["T_in"][0],
+            inputs["M_in"][0],
+            inputs["phi"][0],
+            inputs["area_ratio"][0],
+            mixing_length=inputs["mixing_length"][0],
+            mixing_efficiency=inputs["mixing_efficiency"][0],
+            rtol=o["rtol"],
+            n_out=o["n_out"],
+        )
+        e = r.exit
+        outputs["p_exit"] = e["p"]
+        outputs["T_exit"] = e["T"]
+        outputs["M_exit"] = e["mach"]
+        outputs["u_exit"] = e["u"]
+        outputs["mdot_exit"] = e["mdot"]
+        outputs["stream_thrust_exit"] = e["stream_thrust"]
+        outputs["combustion_efficiency"] = r.combustion_efficiency
+        i = int(np.argmin(np.real(r.mach)))
+        outputs["M_min"] = r.mach[i]
+        outputs["ignition_x"] = -1.0 if r.ignition_x is None else r.ignition_x
+        outputs["x_profile"] = np.real(r.x)
+        outputs["M_profile"] = r.mach
+        outputs["p_profile"] = r.p
+        outputs["T_profile"] = r.T
+        self._last = r

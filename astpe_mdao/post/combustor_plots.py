@@ -1,0 +1,57 @@
+"""Figure 10-style plots of the combustor study: M and p, then T and mass fractions, along x."""
+
+import numpy as np
+
+from astpe_mdao.post.plots import _plt
+
+
+def combustor_profiles(case, values, path):
+    """Re-solve the combustor at the run's final inputs and plot its profiles."""
+    from astpe_mdao.case import INPUTS, combustor_spec
+    from astpe_mdao.chemistry.mechanism import load_mechanism
+    from astpe_mdao.vehicle.combustor import run_combustor
+
+    c = case.vehicle.combustor
+    v = {}
+    for name, (key, _) in INPUTS["combustor"].items():
+        v[name] = getattr(c, key.rsplit(".", 1)[1])
+        if name in values:
+            v[name] = float(np.ravel(values[name]["value"])[0])
+    spec = combustor_spec(case.data["vehicle"])
+    r = run_combustor(spec, v["p_in"], v["T_in"], v["M_in"], v["phi"], v["area_ratio"],
+                      mixing_length=v["mixing_length"],
+                      mixing_efficiency=v["mixing_efficiency"], rtol=c.rtol, n_out=c.n_out)
+    names = load_mechanism(spec.mechanism).species_names
+    plt = _plt()
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
+    a1.plot(r.x, r.mach, "C0-", label="frozen Mach number")
+    a1.set_ylabel("M")
+    b1 = a1.twinx()
+    b1.plot(r.x, r.p / 1e5, "C3-", label="pressure")
+    b1.set_ylabel("p, bar")
+    lines = a1.get_lines() + b1.get_lines()
+    a1.legend(lines, [ln.get_label() for ln in lines], fontsize=8, loc="upper right")
+    a2.plot(r.x, r.T, "k-", label="T")
+    a2.set_ylabel("T, K")
+    b2 = a2.twinx()
+    big = np.argsort(np.max(r.Y, axis=1))[::-1]
+    shown = [k for k in big if names[k] not in ("N2", "AR")][:6]
+    for k in shown:
+        b2.plot(r.x, r.Y[k], "--", lw=1.2, label=names[k])
+    b2.set_ylabel("mass fraction")
+    lines = a2.get_lines() + b2.get_lines()
+    a2.legend(lines, [ln.get_label() for ln in lines], fontsize=8, loc="center right")
+    a2.set_xlabel("x from the combustor entry, m")
+    for ax in (a1, a2):
+        ax.axvline(spec.constant_length, color="0.7", lw=0.8, ls=":")
+        ax.axvspan(spec.injector_x, spec.injector_x + v["mixing_length"], color="0.93")
+        if r.ignition_x is not None:
+            ax.axvline(r.ignition_x, color="C1", lw=0.8)
+    fig.suptitle(
+        f"{case.name}: {r.status}, combustion efficiency {r.combustion_efficiency:.3f}, "
+        f"phi = {v['phi']:g} (grey: mixing region; orange: ignition)",
+        fontsize=9,
+    )
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
