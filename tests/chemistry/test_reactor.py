@@ -63,3 +63,21 @@ def test_reactor_jacobian_is_the_complex_step_jacobian():
     Jc = np.array([np.imag(fun(0.0, y + 1e-30j * np.eye(n)[k])) / 1e-30 for k in range(n)]).T
     scale = np.max(np.abs(Jc), axis=1, keepdims=True)
     assert np.all(np.abs(J - Jc) <= 1e-8 * scale + 1e-300)
+
+
+@pytest.mark.parametrize("path, fuel", [("h2o2.yaml", "H2"),
+                                        (str(MECH / "jachimowski_h2air.yaml"), "H2")])
+def test_long_constant_pressure_flow_relaxes_to_hp_equilibrium(path, fuel):
+    # Issue 4, item 5. A constant-pressure duct is, following a fluid particle (x = u t), the
+    # constant-pressure reactor; run long after ignition it must reach Cantera's HP equilibrium
+    # of the same species (temperature to 0.5 K, major species to 1e-5 in mass fraction).
+    g = ct.Solution(path)
+    g.set_equivalence_ratio(0.8, fuel, "O2:1, N2:3.76")
+    g.TP = 1100.0, 2.0 * ct.one_atm
+    Y0 = g.Y.copy()
+    r = ignite(load_mechanism(path), 1100.0, 2.0 * ct.one_atm, Y0, 0.05, rtol=1e-8,
+               atol=1e-14, n_out=11)
+    g.equilibrate("HP")
+    assert r.T[-1] == pytest.approx(g.T, abs=0.5)
+    major = g.Y > 1e-3
+    assert np.allclose(r.Y[major, -1], g.Y[major], atol=1e-5)
