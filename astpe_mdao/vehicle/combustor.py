@@ -65,6 +65,10 @@ class PerfectGas:
         """Specific heat of each species, J/(kg K), shape T.shape + (1,)."""
         return np.asarray(self.gamma * self.R / (self.gamma - 1.0) + 0.0 * T)[..., None]
 
+    def h_cp_species(self, T):
+        """(h_k, cp_k) together."""
+        return self.h_species(T), self.cp_species(T)
+
     def production(self, T, rho, Y):
         """Mass production rates omega_k W_k, kg/(m^3 s): none (frozen)."""
         return 0.0 * Y
@@ -96,6 +100,14 @@ class MixtureGas:
         from astpe_mdao.chemistry.thermo import cp_R
 
         return cp_R(self.mech, T) * R_U / self.mech.molecular_weights
+
+    def h_cp_species(self, T):
+        """(h_k, cp_k) together, J/kg and J/(kg K), from one thermo evaluation."""
+        from astpe_mdao.chemistry.thermo import thermo_all
+
+        cpR, hRT, _ = thermo_all(self.mech, T)
+        W = self.mech.molecular_weights
+        return hRT * (R_U * np.asarray(T))[..., None] / W, cpR * R_U / W
 
     def production(self, T, rho, Y):
         """Mass production rates omega_k W_k, kg/(m^3 s)."""
@@ -184,6 +196,15 @@ class Walls:
     Pr: float = 0.72
 
 
+def _injectant_h0(a, gas):
+    """Total enthalpy of an injectant (cached per addition and gas: it is a constant)."""
+    key = (id(gas), complex(a.T), complex(a.u_axial))
+    cache = a.__dict__.setdefault("_h0", {})
+    if key not in cache:
+        cache[key] = np.sum(a.Y * gas.h_species(a.T)) + 0.5 * a.u_axial**2
+    return cache[key]
+
+
 def rhs(x, y, gas, duct, additions=(), walls=Walls(), q_extra=None, source=None):
     """d/dx of the state y = (rho, u, T, Y_1..Y_n) of the quasi-1-D reacting flow.
 
@@ -226,8 +247,9 @@ def rhs(x, y, gas, duct, additions=(), walls=Walls(), q_extra=None, source=None)
     W = 1.0 / np.sum(Y / W_k, axis=0)
     R = R_U / W
     p = rho * R * T
-    h_k = per_species(gas.h_species(T))
-    cp = np.sum(Y * per_species(gas.cp_species(T)), axis=0)
+    h_all, cp_all = gas.h_cp_species(T)
+    h_k = per_species(h_all)
+    cp = np.sum(Y * per_species(cp_all), axis=0)
     h = np.sum(Y * h_k, axis=0)
     # Sources: mass addition, its momentum and total enthalpy, wall friction and heat.
     m_add = 0.0 * rho
@@ -236,7 +258,7 @@ def rhs(x, y, gas, duct, additions=(), walls=Walls(), q_extra=None, source=None)
     sp = 0.0 * Y
     for a in additions:
         r = a.rate(x)
-        h0_inj = np.sum(a.Y * gas.h_species(a.T)) + 0.5 * a.u_axial**2
+        h0_inj = _injectant_h0(a, gas)
         m_add = m_add + r
         mom = mom - r * (u - a.u_axial)
         en = en + r * (h0_inj - h - 0.5 * u * u)
