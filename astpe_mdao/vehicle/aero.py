@@ -40,11 +40,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from astpe_mdao.csmath import cs_interp, cs_max, cs_min, cs_where, real
+from astpe_mdao.vehicle.inlet import R_AIR
 from astpe_mdao.vehicle.shock_expansion import blend_weight, march
 from astpe_mdao.vehicle.viscous import panel_friction
-
-#: Specific gas constant of air, J/(kg K) (US Standard Atmosphere 1976, as in the inlet model).
-R_AIR = 287.05287
 
 
 @dataclass(frozen=True)

@@ -31,11 +31,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from astpe_mdao.chemistry.mechanism import GAS_CONSTANT
 from astpe_mdao.csmath import cs_where, real
 from astpe_mdao.errors import AstpeAnalysisError
+from astpe_mdao.vehicle.inlet import R_AIR
 
-#: Universal gas constant, J/(kmol K): N_A k_B with the exact SI 2019 values (Cantera's value).
-R_U = 8314.46261815324
+#: Universal gas constant, J/(kmol K), the chemistry package's (Cantera's) value.
+R_U = GAS_CONSTANT
 
 
 @dataclass(frozen=True)
@@ -51,7 +53,7 @@ class PerfectGas:
     """
 
     gamma: float = 1.4
-    R: float = 287.05287
+    R: float = R_AIR
 
     @property
     def molecular_weights(self):

@@ -22,12 +22,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from astpe_mdao.csmath import cs_max, cs_min
+from astpe_mdao.vehicle.inlet import R_AIR
 
 # US Standard Atmosphere 1976 (NOAA-S/T 76-1562), eq. 51: mu = beta T^(3/2) / (T + S) (as in
 # astpe_mdao/atmosphere/us76.py).
 SUTHERLAND_BETA = 1.458e-6  # kg / (m s K^0.5)
 SUTHERLAND_S = 110.4  # K
-R_AIR = 287.05287  # J/(kg K), US Standard Atmosphere 1976 (R* / M0)
 
 
 def sutherland_viscosity(T):
