@@ -17,7 +17,15 @@ eta_max * mdot_fuel * eta(s) to the reacting stream (eta_max the mixing efficien
 * ``linear``: eta = s (the parallel limit alone).
 
 Complex-step safe in s (branches on real parts).
+
+Each profile is also available as a :class:`Profile` (:func:`profile`), which lists its slope
+discontinuities ("kinks") in (0, 1) and gives the slope on each interval between them as its own
+analytic function. The combustor integrates piecewise between kinks, with the interval's own
+formula (so that no step straddles a kink, and the kink's location, which moves with the mixing
+length, carries a complex-step perturbation).
 """
+
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -95,3 +103,44 @@ def northam_anderson(s, angle):
 def linear(s):
     """Linear mixing eta = s on [0, 1]."""
     return northam_anderson(s, 0.0)
+
+
+@dataclass(frozen=True)
+class Profile:
+    """A mixing profile with its slope discontinuities.
+
+    Attributes
+    ----------
+    name : str
+    curve : callable ``s -> (eta, d eta/ds)``, the whole profile (branches on Re s)
+    kinks : tuple of float
+        Slope discontinuities strictly inside (0, 1), ascending.
+    slopes : tuple of callables ``s -> d eta/ds``
+        The slope on each interval [0, k_1], [k_1, k_2], ..., [k_m, 1], as one analytic
+        expression each (no branches), ``len(kinks) + 1`` of them.
+    """
+
+    name: str
+    curve: object
+    kinks: tuple
+    slopes: tuple
+
+
+def _const(c):
+    return lambda s: c + 0.0 * s
+
+
+def profile(name, angle=0.0):
+    """The :class:`Profile` ``name`` ("rogers", "northam_anderson" with the injection ``angle``
+    in rad from the axis, or "linear")."""
+    if name == "rogers":
+        e_lin = _rogers_raw(S_LIN) / S_LIN
+        return Profile(name, rogers, (S_LIN, S_CAP), (_const(e_lin), _rogers_slope, _const(0.0)))
+    if name == "northam_anderson":
+        w = angle / (0.5 * np.pi)
+        return Profile(
+            name, lambda s: northam_anderson(s, angle), (_S0, _S1),
+            (_const(1.0 - w), lambda s: (1.0 - w) + w * 0.176 / s, _const(1.0 - w)))
+    if name == "linear":
+        return Profile(name, linear, (), (_const(1.0),))
+    raise ValueError(f"mixing profile must be rogers, northam_anderson or linear: {name!r}")

@@ -41,3 +41,22 @@ def test_complex_step(fun):
     for s0 in (0.05, 0.4, 0.7):
         cs = np.imag(fun(s0 + 1e-30j)[0]) / 1e-30
         assert cs == pytest.approx(fun(s0)[1], rel=1e-10)
+
+
+@pytest.mark.parametrize("name,angle", [("rogers", 0.0), ("northam_anderson", 0.0),
+                                        ("northam_anderson", 0.6), ("linear", 0.0)])
+def test_profile_pieces_are_the_curve_between_its_kinks(name, angle):
+    """Each interval's branch-free slope equals the profile's slope inside the interval, and the
+    profile's slope jumps at each listed kink (so the combustor's segment breaks are real)."""
+    from astpe_mdao.vehicle.mixing import profile
+
+    prof = profile(name, angle)
+    bp = (0.0, *prof.kinks, 1.0)
+    for j, (lo, hi) in enumerate(zip(bp[:-1], bp[1:], strict=True)):
+        s = lo + (hi - lo) * np.array([0.01, 0.3, 0.7, 0.99])
+        np.testing.assert_allclose(prof.slopes[j](s), prof.curve(s)[1], rtol=1e-13, atol=1e-13)
+    for j, k in enumerate(prof.kinks):
+        left, right = prof.slopes[j](k), prof.slopes[j + 1](k)
+        if name == "northam_anderson" and angle == 0.0:
+            continue  # the parallel limit: the normal-injection kinks carry zero weight
+        assert abs(left - right) > 1e-3
