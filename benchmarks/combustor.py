@@ -7,11 +7,11 @@ Run with ``OPENBLAS_NUM_THREADS=1 python benchmarks/combustor.py`` (optionally n
    momentum, energy, species; velocity equation eq. 11) written out again below with Cantera's
    thermo and rates (``cantera.Solution``: ``partial_molar_enthalpies``, ``cp_mass``,
    ``net_production_rates``), integrated by ``scipy.integrate.solve_ivp(method="BDF")``
-   piecewise between the same break stations as :func:`solve_combustor` (entry, injector, end
-   of mixing), with the same terminal choking event. BDF is run twice: with its own
-   finite-difference Jacobian and with our analytic :func:`combustor_jacobian`; the faster
-   of the two, each with atol 1e-10 or 1e-3 rtol (four variants), at the required accuracy is the
-   reference for the speed target.
+   piecewise between the same break stations as :func:`solve_combustor` (entry, duct
+   stations, injector, mixing-profile kinks, end of mixing), with the same terminal choking
+   event. BDF is run twice: with its own finite-difference Jacobian and with our analytic
+   :func:`combustor_jacobian` (numpy version); the fastest of the four variants (each Jacobian
+   with atol 1e-10 or 1e-3 rtol) at the required accuracy is the reference for the speed target.
 2. **ours, real**: :func:`astpe_mdao.vehicle.combustor.solve_combustor` (RODAS4 Rosenbrock with
    the analytic Jacobian, :mod:`astpe_mdao.chemistry.stiff`).
 3. **ours, complex step**: the same call with the entry temperature T0 + 1e-30 i; the
@@ -62,6 +62,7 @@ from astpe_mdao.vehicle.combustor import (
     MassAddition,
     MixtureGas,
     Walls,
+    _segments,
     combustor_jacobian,
     rhs,
     solve_combustor,
@@ -125,17 +126,18 @@ def build(name):
     fuel_injected = c["phi"] * f_st * mdot_air
     Yf = np.zeros(len(names))
     Yf[ifuel] = 1.0
-    add = MassAddition(X_INJ, L_MIX, ETA_MIX * fuel_injected, Yf, c["T_fuel"], c["u_fuel"],
-                       lambda s: mixing.rogers(s)[0], lambda s: mixing.rogers(s)[1])
+    add = MassAddition.with_profile(X_INJ, L_MIX, ETA_MIX * fuel_injected, Yf, c["T_fuel"],
+                                    c["u_fuel"], mixing.profile("rogers"))
     entry = {"p": p0, "T": T0, "u": u0, "Y": Y}
     y0 = np.concatenate([[rho0, u0, T0], Y])
     return Problem(name, mech, gas, ctgas, duct, add, entry, y0, ifuel, fuel_injected)
 
 
 def breaks(prob):
-    """The break stations of :func:`solve_combustor` (entry, injector, end of mixing, exit)."""
-    a = prob.addition
-    return sorted({0.0, X_END, a.x0, a.x0 + a.length})
+    """The break stations of :func:`solve_combustor` (entry, duct stations, injector, mixing
+    profile kinks, end of mixing, exit)."""
+    segs = _segments(prob.duct, (prob.addition,), X_END)
+    return [float(np.real(s[0])) for s in segs] + [X_END]
 
 
 # --------------------------------------------------------------------------------------------

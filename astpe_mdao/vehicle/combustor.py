@@ -142,7 +142,7 @@ class Duct:
     def geometry(self, x):
         """Area A, dA/dx and wetted perimeter P_w = 2 (w + h) at ``x`` (complex-safe)."""
         xs = np.asarray(self.x, dtype=float)
-        i = int(np.clip(np.searchsorted(xs, real(x), side="right") - 1, 0, len(xs) - 2))
+        i = min(max(int(np.searchsorted(xs, real(x), side="right")) - 1, 0), len(xs) - 2)
         slope = (self.height[i + 1] - self.height[i]) / (xs[i + 1] - xs[i])
         h = self.height[i] + slope * (x - xs[i])
         return self.width * h, self.width * slope, 2.0 * (self.width + h)
@@ -492,6 +492,54 @@ def _pressure(y, gas):
     return y[0] * R_U * np.sum(y[3:] / gas.molecular_weights) * y[2]
 
 
+class _CompiledSegment:
+    """RHS and Jacobian of one integration segment in sigma (x = a + span sigma), evaluated by
+    :mod:`astpe_mdao.vehicle.combustor_kernels` (everything complex128 in a complex run)."""
+
+    def __init__(self, gas, a, span, duct, additions, walls, cplx):
+        from astpe_mdao.chemistry.compiled import kernel_data
+        from astpe_mdao.chemistry.kinetics import C_MIN
+
+        dt = complex if cplx else float
+        mech = gas.mech
+        self.a, self.span, self.duct, self.adds, self.dt, self.cplx = a, span, duct, additions, \
+            dt, cplx
+        K = mech.n_species
+        self.uadd = np.array([ad.u_axial for ad in additions], dtype=dt)
+        self.h0add = np.array([_injectant_h0(ad, gas) for ad in additions], dtype=dt)
+        self.Yadd = np.array([ad.Y for ad in additions], dtype=dt).reshape(len(additions), K)
+        xs = np.asarray(duct.x, dtype=float)
+        self.geo = (duct.width, duct.height[0], (duct.height[1] - duct.height[0]) / (xs[1] - xs[0]),
+                    xs[0])  # the segment's duct is one linear piece (see _segments)
+        heat = walls.T_wall is not None
+        self.walls = (dt(walls.cf), dt(walls.T_wall if heat else 0.0), dt(walls.Pr), heat)
+        self.tail = (bool(gas.frozen), kernel_data(mech), np.asarray(mech.molecular_weights,
+                                                                     float), C_MIN)
+
+    def _args(self, sg):
+        x = self.a + self.span * sg
+        w, h0, slope, x0 = self.geo
+        h = h0 + slope * (x - x0)
+        A, dA, P = w * h, w * slope, 2.0 * (w + h)
+        dt = self.dt
+        radd = np.array([ad.rate(x) for ad in self.adds], dtype=dt)
+        return (dt(A), dt(dA), dt(P), radd, self.uadd, self.h0add, self.Yadd, *self.walls,
+                *self.tail)
+
+    def pair(self):
+        from astpe_mdao.vehicle import combustor_kernels as ck
+
+        span, dt, cplx = self.span, self.dt, self.cplx
+
+        def fun(sg, yy):
+            return span * ck.rhs(np.asarray(yy, dtype=dt), *self._args(sg))
+
+        def jac(sg, yy):
+            return span * ck.jacobian(np.asarray(yy, dtype=dt), *self._args(sg), cplx)
+
+        return fun, jac
+
+
 def _segments(duct, additions, x_end):
     """Integration segments ``(a, b, duct, additions)`` between the RHS's slope discontinuities.
 
@@ -542,6 +590,7 @@ def solve_combustor(
     rtol=1e-6,
     atol=1e-10,
     n_out=201,
+    numpy_only=False,
 ):
     """Integrate the quasi-1-D combustor from the entry state to ``x_end``.
 
@@ -565,6 +614,11 @@ def solve_combustor(
         Integrator tolerances (on rho, u, T and the mass fractions).
     n_out : int
         Output stations (dense output, evenly spaced).
+    numpy_only : bool
+        Integrate the numpy :func:`rhs` and :func:`combustor_jacobian` instead of their compiled
+        equivalents (:mod:`astpe_mdao.vehicle.combustor_kernels`, used for a
+        :class:`MixtureGas`); the two agree to rounding (tests), the compiled ones are ~20x
+        faster.
 
     Returns
     -------
@@ -605,24 +659,40 @@ def solve_combustor(
     if real(m0) <= 1.0:
         raise ValueError(f"solve_combustor: entry frozen Mach {real(m0):.4f} is not supersonic")
 
-    def choke(x, y):
-        return real(frozen_mach(y, gas)) - 1.0
+    # compiled kernels for a mechanism mixture (the numpy functions otherwise, and if asked)
+    compiled = isinstance(gas, MixtureGas) and not numpy_only
+    if compiled:
+        from astpe_mdao.chemistry.compiled import kernel_data
+        from astpe_mdao.vehicle.combustor_kernels import frozen_mach as _mach
+
+        kd = kernel_data(gas.mech)
+        Wk = np.asarray(gas.mech.molecular_weights, float)
+
+        def choke(x, y):
+            return _mach(y, kd[0], kd[1], kd[2], Wk) - 1.0
+    else:
+        def choke(x, y):
+            return real(frozen_mach(y, gas)) - 1.0
 
     choke.terminal = True
     choke.direction = -1
     x_eval = np.linspace(0.0, x_end, n_out)
     xs, ys, nfev, njev, nst = [], [], 0, 0, 0
-    y = y0
+    cplx = (np.iscomplexobj(y0) or np.iscomplexobj(x_end)
+            or _real_parameters(duct, additions, walls)[0] is not duct)
+    y = y0.astype(complex) if cplx else y0
     for a, b, seg_duct, seg_adds in _segments(duct, additions, x_end):
         # x = a + (b - a) sigma, sigma in [0, 1] real: the segment ends may be complex (a mixing
         # length carrying a perturbation), and the march in sigma carries it exactly.
         span = b - a
+        if compiled:
+            fun, jac = _CompiledSegment(gas, a, span, seg_duct, seg_adds, walls, cplx).pair()
+        else:
+            def fun(sg, yy, a=a, span=span, d=seg_duct, ad=seg_adds):
+                return span * rhs(a + span * sg, yy, gas, d, ad, walls)
 
-        def fun(sg, yy, a=a, span=span, d=seg_duct, ad=seg_adds):
-            return span * rhs(a + span * sg, yy, gas, d, ad, walls)
-
-        def jac(sg, yy, a=a, span=span, d=seg_duct, ad=seg_adds):
-            return span * combustor_jacobian(a + span * sg, yy, gas, d, ad, walls)
+            def jac(sg, yy, a=a, span=span, d=seg_duct, ad=seg_adds):
+                return span * combustor_jacobian(a + span * sg, yy, gas, d, ad, walls)
 
         # Every segment reports its own start and end (the start duplicates the previous end
         # and is dropped below), plus the output stations strictly inside it.

@@ -1,0 +1,247 @@
+"""Compiled (numba) right-hand side and Jacobian of the quasi-1-D combustor, one state at a time.
+
+The same equations as :func:`astpe_mdao.vehicle.combustor.rhs` and
+:func:`~astpe_mdao.vehicle.combustor.combustor_jacobian` (see that module's docstring: AIAA
+2010-1122 eqs. 2-13, velocity form eq. 11), for a :class:`~astpe_mdao.vehicle.combustor.
+MixtureGas`, with the thermo and kinetics of :mod:`astpe_mdao.chemistry.compiled`. They are what
+:func:`~astpe_mdao.vehicle.combustor.solve_combustor` integrates; the numpy functions stay as the
+readable (and batched) reference, and the tests hold the two to rounding.
+
+Complex-step safe: compiled for ``float64`` and ``complex128`` states and parameters, every
+branch on a real part. The Jacobian's flow part (everything but the chemistry, with the source
+held fixed) is a complex step of the compiled RHS in a real run, and a central difference of it
+in a complex run (as in :func:`~astpe_mdao.vehicle.combustor.combustor_jacobian`, whose docstring
+gives the reason); the chemistry part is the analytic kinetics Jacobian, by the chain rule.
+
+Per-call arguments, besides the state ``y = (rho, u, T, Y_1..Y_K)``:
+
+- ``A, dA, P``: area, dA/dx and wetted perimeter at x;
+- ``radd, uadd, h0add, Yadd``: for each mass addition its rate m'(x) [kg/(m s)], axial velocity,
+  total enthalpy and composition (rows);
+- ``cf, Tw, Prw, heat``: wall friction coefficient, wall temperature, Prandtl number, and
+  whether the walls exchange heat (``heat`` = 0: adiabatic);
+- ``frozen``: no chemistry;
+- ``kd``: :func:`astpe_mdao.chemistry.compiled.kernel_data` of the mechanism, then the
+  molecular weights ``Wk`` and ``c_min``.
+"""
+
+import numpy as np
+from numba import njit
+
+from astpe_mdao.chemistry.compiled import rates, thermo
+from astpe_mdao.chemistry.mechanism import GAS_CONSTANT as R_U
+
+_FD_STEP = np.finfo(float).eps ** (1.0 / 3.0)
+
+
+@njit(cache=True, error_model="numpy")
+def _production(T, rho, Y, Wk, kd, c_min, frozen, want_jac):
+    """S_k = omega_k W_k [kg/(m^3 s)] and, with ``want_jac``, dS/dT, dS/drho, dS/dY."""
+    K = Y.shape[0]
+    S = np.zeros(K, dtype=Y.dtype)
+    dST = np.zeros(K, dtype=Y.dtype)
+    dSr = np.zeros(K, dtype=Y.dtype)
+    dSY = np.zeros((K, K), dtype=Y.dtype)
+    if frozen:
+        return S, dST, dSr, dSY
+    C = np.empty(K, dtype=Y.dtype)
+    for k in range(K):
+        C[k] = rho * Y[k] / Wk[k]
+    om = np.empty(K, dtype=Y.dtype)
+    omT = np.empty(K, dtype=Y.dtype)
+    omC = np.empty((K, K), dtype=Y.dtype)
+    (low, high, t_mid, nu_r, nu_p, o_f, o_r, rev, kind, A, b, Ea_R, A0, b0, Ea0_R, eff, troe,
+     is_troe) = kd
+    rates(T, C, low, high, t_mid, nu_r, nu_p, o_f, o_r, rev, kind, A, b, Ea_R, A0, b0, Ea0_R,
+          eff, troe, is_troe, c_min, want_jac, om, omT, omC)
+    for k in range(K):
+        S[k] = om[k] * Wk[k]
+    if want_jac:
+        # C_j = rho Y_j / W_j: dS_k/dY_j = W_k omC_kj rho / W_j,
+        # dS_k/drho = W_k sum_j omC_kj C_j / rho
+        for k in range(K):
+            dST[k] = omT[k] * Wk[k]
+            acc = 0.0 * rho
+            for j in range(K):
+                dSY[k, j] = Wk[k] * omC[k, j] * rho / Wk[j]
+                acc = acc + omC[k, j] * C[j]
+            dSr[k] = Wk[k] * acc / rho
+    return S, dST, dSr, dSY
+
+
+@njit(cache=True, error_model="numpy")
+def flow_rhs(y, A, dA, P, radd, uadd, h0add, Yadd, cf, Tw, Prw, heat, S, low, high, t_mid,
+             Wk, out):
+    """d/dx of the state with the chemical source ``S`` (K,) given (into ``out``)."""
+    K = Wk.shape[0]
+    rho, u, T = y[0], y[1], y[2]
+    cp_R = np.empty(K, dtype=y.dtype)
+    h_RT = np.empty(K, dtype=y.dtype)
+    s_R = np.empty(K, dtype=y.dtype)
+    thermo(T, low, high, t_mid, cp_R, h_RT, s_R)
+    mdot = rho * u * A
+    sYW = 0.0 * rho
+    cp = 0.0 * rho
+    h = 0.0 * rho
+    hk = np.empty(K, dtype=y.dtype)
+    for k in range(K):
+        Yk = y[3 + k]
+        sYW = sYW + Yk / Wk[k]
+        hk[k] = h_RT[k] * R_U * T / Wk[k]
+        cp = cp + Yk * cp_R[k] * R_U / Wk[k]
+        h = h + Yk * hk[k]
+    W = 1.0 / sYW
+    R = R_U / W
+    p = rho * R * T
+    m_add = 0.0 * rho
+    mom = 0.0 * rho
+    en = 0.0 * rho
+    sp = np.zeros(K, dtype=y.dtype)
+    for i in range(radd.shape[0]):
+        r = radd[i]
+        m_add = m_add + r
+        mom = mom - r * (u - uadd[i])
+        en = en + r * (h0add[i] - h - 0.5 * u * u)
+        for k in range(K):
+            sp[k] = sp[k] + r * (Yadd[i, k] - y[3 + k])
+    mom = mom - 0.5 * cf * rho * u * u * P
+    if heat:
+        gam = cp / (cp - R)
+        m2 = u * u / (gam * R * T)
+        t_aw = T * (1.0 + Prw ** (1.0 / 3.0) * 0.5 * (gam - 1.0) * m2)
+        en = en + 0.5 * cf * Prw ** (-2.0 / 3.0) * rho * u * cp * (Tw - t_aw) * P
+    sdYW = 0.0 * rho
+    shdY = 0.0 * rho
+    for k in range(K):
+        dYk = (sp[k] + A * S[k]) / mdot
+        out[3 + k] = dYk
+        sdYW = sdYW + dYk / Wk[k]
+        shdY = shdY + hk[k] * dYk
+    dW = -W * W * sdYW
+    F = mom / A
+    E = en / mdot - shdY
+    gam_f = cp / (cp - R)
+    coef = rho * (u * u - gam_f * R * T) / (gam_f * u)
+    du = (F - p * (m_add / mdot - dA / A + E / (cp * T) - dW / W)) / coef
+    out[1] = du
+    out[2] = (E - u * du) / cp
+    out[0] = rho * (m_add / mdot - du / u - dA / A)
+
+
+@njit(cache=True, error_model="numpy")
+def rhs(y, A, dA, P, radd, uadd, h0add, Yadd, cf, Tw, Prw, heat, frozen, kd, Wk, c_min):
+    """d/dx of the state (the numpy :func:`~astpe_mdao.vehicle.combustor.rhs`)."""
+    K = Wk.shape[0]
+    S, _, _, _ = _production(y[2], y[0], y[3:], Wk, kd, c_min, frozen, False)
+    out = np.empty(K + 3, dtype=y.dtype)
+    flow_rhs(y, A, dA, P, radd, uadd, h0add, Yadd, cf, Tw, Prw, heat, S, kd[0], kd[1], kd[2],
+             Wk, out)
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def jacobian(y, A, dA, P, radd, uadd, h0add, Yadd, cf, Tw, Prw, heat, frozen, kd, Wk, c_min,
+             complex_run):
+    """d(rhs)/dy (the numpy :func:`~astpe_mdao.vehicle.combustor.combustor_jacobian`).
+
+    ``complex_run``: the state or the parameters carry a complex-step perturbation (all
+    arguments are then complex128): the flow part is a central difference (see module doc).
+    """
+    n = y.shape[0]
+    K = n - 3
+    rho, u, T = y[0], y[1], y[2]
+    S, dST, dSr, dSY = _production(T, rho, y[3:], Wk, kd, c_min, frozen, True)
+    J = np.empty((n, n), dtype=y.dtype)
+    low, high, t_mid = kd[0], kd[1], kd[2]
+    if complex_run:
+        fp = np.empty(n, dtype=y.dtype)
+        fm = np.empty(n, dtype=y.dtype)
+        yp = y.copy()
+        for j in range(n):
+            d = _FD_STEP * max(abs(y[j].real), 1.0)
+            yp[j] = y[j] + d
+            flow_rhs(yp, A, dA, P, radd, uadd, h0add, Yadd, cf, Tw, Prw, heat, S, low, high,
+                     t_mid, Wk, fp)
+            yp[j] = y[j] - d
+            flow_rhs(yp, A, dA, P, radd, uadd, h0add, Yadd, cf, Tw, Prw, heat, S, low, high,
+                     t_mid, Wk, fm)
+            yp[j] = y[j]
+            for i in range(n):
+                J[i, j] = (fp[i] - fm[i]) / (2.0 * d)
+    else:
+        yc = y.astype(np.complex128)
+        Sc = S.astype(np.complex128)
+        Yc = Yadd.astype(np.complex128)
+        rc, uc, hc = (radd.astype(np.complex128), uadd.astype(np.complex128),
+                      h0add.astype(np.complex128))
+        fc = np.empty(n, dtype=np.complex128)
+        for j in range(n):
+            yc[j] = y[j] + 1e-30j
+            flow_rhs(yc, A + 0j, dA + 0j, P + 0j, rc, uc, hc, Yc, cf + 0j, Tw + 0j, Prw + 0j,
+                     heat, Sc, low, high, t_mid, Wk, fc)
+            yc[j] = y[j]
+            for i in range(n):
+                J[i, j] = fc[i].imag / 1e-30
+    if frozen:
+        return J
+    # chemistry: J += M (A / mdot) dS/dy, M = d(drho, du, dT, dY)/d(dY_k) (combustor module)
+    cp_R = np.empty(K, dtype=y.dtype)
+    h_RT = np.empty(K, dtype=y.dtype)
+    s_R = np.empty(K, dtype=y.dtype)
+    thermo(T, low, high, t_mid, cp_R, h_RT, s_R)
+    sYW = 0.0 * rho
+    cp = 0.0 * rho
+    for k in range(K):
+        sYW = sYW + y[3 + k] / Wk[k]
+        cp = cp + y[3 + k] * cp_R[k] * R_U / Wk[k]
+    W = 1.0 / sYW
+    R = R_U / W
+    p = rho * R * T
+    gam_f = cp / (cp - R)
+    coef = rho * (u * u - gam_f * R * T) / (gam_f * u)
+    mdot = rho * u * A
+    Am = A / mdot
+    ddu = np.empty(K, dtype=y.dtype)
+    for k in range(K):
+        hk = h_RT[k] * R_U * T / Wk[k]
+        ddu[k] = -(p / coef) * (-hk / (cp * T) + W / Wk[k])
+    # dS/dy columns: rho -> dSr, u -> 0, T -> dST, Y_j -> dSY[:, j]
+    for c in range(n):
+        if c == 1:
+            continue
+        acc_u = 0.0 * rho
+        acc_T = 0.0 * rho
+        for k in range(K):
+            if c == 0:
+                ds = Am * dSr[k]
+            elif c == 2:
+                ds = Am * dST[k]
+            else:
+                ds = Am * dSY[k, c - 3]
+            J[3 + k, c] += ds
+            acc_u = acc_u + ddu[k] * ds
+            hk = h_RT[k] * R_U * T / Wk[k]
+            acc_T = acc_T - hk * ds
+        J[1, c] += acc_u
+        J[2, c] += (acc_T - u * acc_u) / cp
+        J[0, c] += -rho / u * acc_u
+    return J
+
+
+@njit(cache=True, error_model="numpy")
+def frozen_mach(y, low, high, t_mid, Wk):
+    """Frozen Mach number u / sqrt(gamma_f R T) of the state (real part, for the choke event)."""
+    K = Wk.shape[0]
+    T = y[2].real
+    cp_R = np.empty(K)
+    h_RT = np.empty(K)
+    s_R = np.empty(K)
+    thermo(T, low, high, t_mid, cp_R, h_RT, s_R)
+    sYW = 0.0
+    cp = 0.0
+    for k in range(K):
+        Yk = y[3 + k].real
+        sYW += Yk / Wk[k]
+        cp += Yk * cp_R[k] * R_U / Wk[k]
+    R = R_U * sYW
+    return y[1].real / np.sqrt(cp / (cp - R) * R * T)
