@@ -230,7 +230,7 @@ def _illinois(phi, a, b, ga, gb, xtol):
 
 def solve_stiff(fun, jac, t_span, y0, *, rtol=1e-6, atol=1e-12, first_step=None,
                 max_step=np.inf, t_eval=None, events=None, max_steps=100000, method="rodas4",
-                dfdt=None, autonomous=False, adaptive=True):
+                dfdt=None, autonomous=False, adaptive=True, attempt=None):
     """Integrate ``y' = fun(t, y)`` over ``t_span`` with a Rosenbrock method (see module doc).
 
     Parameters
@@ -267,6 +267,15 @@ def solve_stiff(fun, jac, t_span, y0, *, rtol=1e-6, atol=1e-12, first_step=None,
     adaptive : bool
         False: fixed steps of ``first_step`` (last one shortened), no error control (for order
         studies).
+    attempt : callable, optional
+        A compiled replacement of one step attempt (the LU, the stages, the error norm and, if
+        accepted, f at the new point), for speed: ``attempt(t, h, y, f0, J, ft, tab, rtol,
+        atol, K, y_new, f_new) -> err`` with ``ft`` None for an autonomous problem, ``tab``
+        the :class:`RosenbrockTableau`, ``rtol``/``atol`` (n,) arrays, and ``K`` (s, n),
+        ``y_new``, ``f_new`` (n,) output buffers (``y_new``, ``f_new`` written when err <= 1;
+        err = inf for a singular matrix or non-finite values). It must compute what this
+        function does (``astpe_mdao.vehicle.combustor_kernels.rosenbrock_attempt`` does, for
+        the combustor). Requires ``adaptive``.
 
     Returns
     -------
@@ -392,6 +401,13 @@ def solve_stiff(fun, jac, t_span, y0, *, rtol=1e-6, atol=1e-12, first_step=None,
         k_heads = [K[:i] for i in range(s)]
         nonaut = not autonomous
         ft = None
+        if attempt is not None:
+            if not adaptive:
+                raise ValueError("attempt needs adaptive=True")
+            rt_v = np.ascontiguousarray(np.broadcast_to(rtol, (n,)), dtype=float)
+            at_v = np.ascontiguousarray(np.broadcast_to(atol, (n,)), dtype=float)
+            yn_buf = np.empty(n, dtype)
+            fn_buf = np.empty(n, dtype)
         h_acc = err_acc = None
         reject = False
         inplace = None
@@ -428,59 +444,71 @@ def solve_stiff(fun, jac, t_span, y0, *, rtol=1e-6, atol=1e-12, first_step=None,
                     raise ConvergenceError(
                         f"stiff solver: step size underflow at t={t:.10g} (step h={h:.3g}); "
                         "repeated error-test failures, non-finite f or singular matrix")
-                # G^T = I/(h gamma) - J^T in C order, i.e. G in Fortran order (no copy in getrf).
-                # A real Jacobian in a complex run (the caller evaluates it at the real state):
-                # factor G in real arithmetic and solve the real and imaginary parts with the
-                # same real LU, so the real part follows the real run's arithmetic exactly (a
-                # complex LU rounds differently, which in very stiff problems changes the step
-                # sequence).
-                split = cplx and np.isrealobj(J)
-                Gt = (eye_r if split else eye) * (1.0 / (h * gamma))
-                Gt -= J.T
-                lu, piv, info = (dgetrf if split else getrf)(Gt.T, overwrite_a=True)
-                nlu += 1
-                ok = info == 0
-                if ok:
-                    ac[1] = c_tab * (1.0 / h)
-                    for i in range(s):
-                        ki = rows[i]
-                        if i == 0:
-                            fi = f0
-                            ki[:] = f0
+                if attempt is not None:
+                    err = attempt(t, h, y, f0, J, ft, tab, rt_v, at_v, K, yn_buf, fn_buf)
+                    nlu += 1
+                    nfev += s - 1
+                    ok = math.isfinite(err)
+                    if ok and err <= 1.0:
+                        y_new, f_new = yn_buf.copy(), fn_buf.copy()
+                        nfev += 1
+                        ok = bool(isfinite(add_reduce(f_new) + add_reduce(y_new)))
+                        if not ok:
+                            err = math.inf
+                else:
+                    # G^T = I/(h gamma) - J^T in C order, i.e. G in Fortran order (no copy in
+                    # getrf). A real Jacobian in a complex run (the caller evaluates it at the
+                    # real state): factor G in real arithmetic and solve the real and imaginary
+                    # parts with the same real LU, so the real part follows the real run's
+                    # arithmetic exactly (a complex LU rounds differently, which in very stiff
+                    # problems changes the step sequence).
+                    split = cplx and np.isrealobj(J)
+                    Gt = (eye_r if split else eye) * (1.0 / (h * gamma))
+                    Gt -= J.T
+                    lu, piv, info = (dgetrf if split else getrf)(Gt.T, overwrite_a=True)
+                    nlu += 1
+                    ok = info == 0
+                    if ok:
+                        ac[1] = c_tab * (1.0 / h)
+                        for i in range(s):
+                            ki = rows[i]
+                            if i == 0:
+                                fi = f0
+                                ki[:] = f0
+                            else:
+                                r2 = dot(ac_rows[i], k_heads[i])  # [a_i. k, c_i. k / h]
+                                if new_f[i]:
+                                    arg = y + r2[0]
+                                    fi = fun(t + alpha[i] * h, arg)
+                                    nfev += 1
+                                np.add(r2[1], fi, out=ki)
+                            if ft is not None and gam_i[i] != 0.0:
+                                ki += (h * gam_i[i]) * ft
+                            if split:
+                                xr = dgetrs(lu, piv, np.column_stack((ki.real, ki.imag)))[0]
+                                x = xr[:, 0] + 1j * xr[:, 1]
+                            else:
+                                x = getrs(lu, piv, ki, overwrite_b=True)[0]
+                            if inplace is None:
+                                inplace = np.shares_memory(x, K)
+                            if not inplace:
+                                ki[:] = x
+                        if stiffly:
+                            y_new = arg + rows[-1]
+                            ev_ = rows[-1]
                         else:
-                            r2 = dot(ac_rows[i], k_heads[i])  # [a_i. k, c_i. k / h]
-                            if new_f[i]:
-                                arg = y + r2[0]
-                                fi = fun(t + alpha[i] * h, arg)
-                                nfev += 1
-                            np.add(r2[1], fi, out=ki)
-                        if ft is not None and gam_i[i] != 0.0:
-                            ki += (h * gam_i[i]) * ft
-                        if split:
-                            xr = dgetrs(lu, piv, np.column_stack((ki.real, ki.imag)))[0]
-                            x = xr[:, 0] + 1j * xr[:, 1]
+                            y_new = y + dot(m_w, K)
+                            ev_ = dot(e_w, K)
+                        if adaptive:
+                            sc = np.maximum(ayr, np.abs(y_new.real))
+                            sc *= rtol
+                            sc += atol
+                            v = ev_.real / sc
+                            err = sqrt(float(dot(v, v)) / n)
+                            ok = math.isfinite(err)
                         else:
-                            x = getrs(lu, piv, ki, overwrite_b=True)[0]
-                        if inplace is None:
-                            inplace = np.shares_memory(x, K)
-                        if not inplace:
-                            ki[:] = x
-                    if stiffly:
-                        y_new = arg + rows[-1]
-                        ev_ = rows[-1]
-                    else:
-                        y_new = y + dot(m_w, K)
-                        ev_ = dot(e_w, K)
-                    if adaptive:
-                        sc = np.maximum(ayr, np.abs(y_new.real))
-                        sc *= rtol
-                        sc += atol
-                        v = ev_.real / sc
-                        err = sqrt(float(dot(v, v)) / n)
-                        ok = math.isfinite(err)
-                    else:
-                        err = 0.0
-                if ok and err <= 1.0:
+                            err = 0.0
+                if ok and err <= 1.0 and attempt is None:
                     f_new = np.asarray(fun(t + h, y_new), dtype=dtype)
                     nfev += 1
                     ok = bool(isfinite(add_reduce(f_new) + add_reduce(y_new)))

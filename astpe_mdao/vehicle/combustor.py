@@ -163,7 +163,8 @@ class MassAddition:
 
     ``kinks`` are the profile's slope discontinuities in (0, 1) and ``dpieces`` its slope on
     each interval between 0, the kinks and 1 as branch-free functions (default: ``dprofile`` on
-    [0, 1]); see :class:`astpe_mdao.vehicle.mixing.Profile`. ``piece`` binds the addition to
+    [0, 1]), and ``codes`` the same for the compiled kernels; see
+    :class:`astpe_mdao.vehicle.mixing.Profile`. ``piece`` binds the addition to
     one interval (the solver does so per integration segment): ``rate`` then evaluates that
     interval's formula at any x (an analytic continuation, so the RHS of a segment is smooth up
     to and including its ends); -1 means no addition. ``None`` decides by x.
@@ -180,12 +181,24 @@ class MassAddition:
     kinks: tuple = ()
     dpieces: tuple | None = None
     piece: int | None = None
+    codes: tuple | None = None
 
     @classmethod
     def with_profile(cls, x0, length, mdot, Y, T, u_axial, prof):
         """An addition mixing by the :class:`~astpe_mdao.vehicle.mixing.Profile` ``prof``."""
         return cls(x0, length, mdot, Y, T, u_axial, lambda s: prof.curve(s)[0],
-                   lambda s: prof.curve(s)[1], tuple(prof.kinks), tuple(prof.slopes))
+                   lambda s: prof.curve(s)[1], tuple(prof.kinks), tuple(prof.slopes),
+                   codes=tuple(prof.codes) or None)
+
+    def code(self):
+        """(code, constant) of the bound piece for the compiled kernels (``codes`` of
+        :class:`~astpe_mdao.vehicle.mixing.Profile`; (0, 0) when outside the mixing length), or
+        None when the profile has no codes."""
+        if self.piece is not None and self.piece < 0:
+            return (0, 0.0)
+        if self.codes is None or self.piece is None:
+            return None
+        return self.codes[self.piece]
 
     def breakpoints(self):
         """s of the injector, the kinks and the end of mixing (the solver's segment ends)."""
@@ -493,8 +506,11 @@ def _pressure(y, gas):
 
 
 class _CompiledSegment:
-    """RHS and Jacobian of one integration segment in sigma (x = a + span sigma), evaluated by
-    :mod:`astpe_mdao.vehicle.combustor_kernels` (everything complex128 in a complex run)."""
+    """RHS, Jacobian and step attempt of one integration segment in sigma (x = a + span sigma),
+    evaluated by :mod:`astpe_mdao.vehicle.combustor_kernels` (everything complex128 in a
+    complex run). The additions' rates are computed in the kernels from their mixing-profile
+    piece codes; an addition without codes (a custom profile function) has its rate computed
+    here in Python, and then no compiled step attempt is offered."""
 
     def __init__(self, gas, a, span, duct, additions, walls, cplx):
         from astpe_mdao.chemistry.compiled import kernel_data
@@ -502,42 +518,64 @@ class _CompiledSegment:
 
         dt = complex if cplx else float
         mech = gas.mech
-        self.a, self.span, self.duct, self.adds, self.dt, self.cplx = a, span, duct, additions, \
-            dt, cplx
         K = mech.n_species
-        self.uadd = np.array([ad.u_axial for ad in additions], dtype=dt)
-        self.h0add = np.array([_injectant_h0(ad, gas) for ad in additions], dtype=dt)
-        self.Yadd = np.array([ad.Y for ad in additions], dtype=dt).reshape(len(additions), K)
+        self.cplx, self.dt, self.adds = cplx, dt, additions
         xs = np.asarray(duct.x, dtype=float)
-        self.geo = (duct.width, duct.height[0], (duct.height[1] - duct.height[0]) / (xs[1] - xs[0]),
-                    xs[0])  # the segment's duct is one linear piece (see _segments)
         heat = walls.T_wall is not None
-        self.walls = (dt(walls.cf), dt(walls.T_wall if heat else 0.0), dt(walls.Pr), heat)
-        self.tail = (bool(gas.frozen), kernel_data(mech), np.asarray(mech.molecular_weights,
-                                                                     float), C_MIN)
+        # the segment's duct is one linear piece (see _segments)
+        self.segf = np.array([
+            a, span, duct.width, duct.height[0],
+            (duct.height[1] - duct.height[0]) / (xs[1] - xs[0]), xs[0], walls.cf,
+            walls.T_wall if heat else 0.0, walls.Pr], dtype=dt)
+        codes = [ad.code() for ad in additions]
+        self.python_rates = any(c is None for c in codes)
+        self.addp = np.array([
+            [ad.x0, ad.length, ad.mdot, ad.u_axial, _injectant_h0(ad, gas),
+             0.0 if c is None else c[1]] for ad, c in zip(additions, codes, strict=True)],
+            dtype=dt).reshape(len(additions), 6)
+        self.addc = np.array([0 if c is None else c[0] for c in codes], dtype=np.int64)
+        self.Yadd = np.array([ad.Y for ad in additions], dtype=dt).reshape(len(additions), K)
+        self.tail = (heat, bool(gas.frozen), kernel_data(mech),
+                     np.asarray(mech.molecular_weights, float), C_MIN)
 
-    def _args(self, sg):
-        x = self.a + self.span * sg
-        w, h0, slope, x0 = self.geo
-        h = h0 + slope * (x - x0)
-        A, dA, P = w * h, w * slope, 2.0 * (w + h)
-        dt = self.dt
-        radd = np.array([ad.rate(x) for ad in self.adds], dtype=dt)
-        return (dt(A), dt(dA), dt(P), radd, self.uadd, self.h0add, self.Yadd, *self.walls,
-                *self.tail)
+    def _kernel_adds(self, sg):
+        """(addp, addc) with the Python-computed rates folded in as constant pieces."""
+        if not self.python_rates:
+            return self.addp, self.addc
+        x = self.segf[0] + self.segf[1] * sg
+        addp = self.addp.copy()
+        addc = np.ones_like(self.addc)  # code 1: slope = c, rate = mdot c / length
+        for i, ad in enumerate(self.adds):
+            addp[i, 5] = ad.rate(x) * ad.length / ad.mdot if ad.mdot != 0 else 0.0
+        return addp, addc
 
     def pair(self):
+        """(fun, jac, attempt) for :func:`~astpe_mdao.chemistry.stiff.solve_stiff`."""
         from astpe_mdao.vehicle import combustor_kernels as ck
 
-        span, dt, cplx = self.span, self.dt, self.cplx
+        dt, cplx, segf, Yadd, tail = self.dt, self.cplx, self.segf, self.Yadd, self.tail
 
         def fun(sg, yy):
-            return span * ck.rhs(np.asarray(yy, dtype=dt), *self._args(sg))
+            addp, addc = self._kernel_adds(sg)
+            return ck.segment_rhs(sg, np.asarray(yy, dtype=dt), segf, addp, addc, Yadd, *tail)
 
         def jac(sg, yy):
-            return span * ck.jacobian(np.asarray(yy, dtype=dt), *self._args(sg), cplx)
+            addp, addc = self._kernel_adds(sg)
+            return ck.segment_jacobian(sg, np.asarray(yy, dtype=dt), segf, addp, addc, Yadd,
+                                       *tail, cplx)
 
-        return fun, jac
+        if self.python_rates:
+            return fun, jac, None
+        addp, addc = self.addp, self.addc
+        zero = np.zeros(len(tail[3]) + 3, dtype=dt)
+
+        def attempt(t, h, y, f0, J, ft, tab, rtol, atol, K, y_new, f_new):
+            return ck.rosenbrock_attempt(
+                t, h, y, f0, J, zero if ft is None else ft, ft is not None, tab.a, tab.c,
+                tab.alpha, tab.gamma_i, tab.gamma, tab.m, tab.e, rtol, atol, segf, addp, addc,
+                Yadd, *tail, K, y_new, f_new)
+
+        return fun, jac, attempt
 
 
 def _segments(duct, additions, x_end):
@@ -685,8 +723,10 @@ def solve_combustor(
         # x = a + (b - a) sigma, sigma in [0, 1] real: the segment ends may be complex (a mixing
         # length carrying a perturbation), and the march in sigma carries it exactly.
         span = b - a
+        attempt = None
         if compiled:
-            fun, jac = _CompiledSegment(gas, a, span, seg_duct, seg_adds, walls, cplx).pair()
+            fun, jac, attempt = _CompiledSegment(gas, a, span, seg_duct, seg_adds, walls,
+                                                 cplx).pair()
         else:
             def fun(sg, yy, a=a, span=span, d=seg_duct, ad=seg_adds):
                 return span * rhs(a + span * sg, yy, gas, d, ad, walls)
@@ -699,7 +739,7 @@ def solve_combustor(
         inside = x_eval[(x_eval > real(a)) & (x_eval < real(b))]
         te = np.concatenate([[0.0], (inside - a) / span, [1.0]])
         sol = solve_stiff(fun, jac, (0.0, 1.0), y, rtol=rtol, atol=atol, t_eval=te,
-                          events=choke)
+                          events=choke, attempt=attempt)
         nfev, njev, nst = nfev + sol.n_fev, njev + sol.n_jev, nst + sol.n_steps
         if sol.status == 1:
             xc = real(a + span * sol.t_events[0][0])
@@ -791,14 +831,40 @@ def stoichiometric_fuel_air_ratio(mech, fuel, Y_air):
 
 @dataclass(frozen=True)
 class CombustorSpec:
-    """A two-dimensional scramjet combustor with one fuel injector (the paper's Figure 9 model).
+    """A two-dimensional scramjet combustor (the paper's Figure 9 model, generalised).
 
-    Lengths in m, angles in rad. The duct has constant width; its height is constant over
-    ``constant_length`` and grows linearly to ``area_ratio`` times the entry height over
-    ``expanding_length``. Fuel enters at ``injector_x`` with static temperature ``fuel_T`` and
-    speed ``fuel_speed`` at ``injection_angle`` to the axis (its axial momentum is
-    ``fuel_speed cos(angle)``), mixing by ``profile`` over ``mixing_length`` to the fraction
+    Lengths in m, angles in rad. The duct has constant ``width``.
+
+    **Duct.** By default its height is constant over ``constant_length`` and grows linearly to
+    ``area_ratio`` times the entry height over ``expanding_length`` (the paper's Figure 9). A
+    user-defined area profile replaces that when ``area_x`` is given: ``area_ratios`` are the
+    areas A/A_entry at the stations ``area_x`` (first station 0 with ratio 1, ascending, the last
+    station is the combustor length, last ratio > 1), piecewise linear in between (the height
+    is ``entry_height`` times the ratio: the width is constant). ``constant_length`` and
+    ``expanding_length`` are then unused, and the ``area_ratio`` argument of
+    :func:`run_combustor` scales the profile's expansion,
+
+        ratio_k' = 1 + (ratio_k - 1) (area_ratio - 1) / (ratio_last - 1),
+
+    so that the exit ratio equals ``area_ratio`` (the profile itself for area_ratio =
+    ratio_last) and the exit state stays differentiable with respect to it.
+
+    **Fuel.** The total fuel mass flow is ``phi`` times the stoichiometric fuel/air ratio times
+    the air mass flow (:func:`run_combustor`). By default it enters through one injector at
+    ``injector_x`` with static temperature ``fuel_T`` and speed ``fuel_speed`` at
+    ``injection_angle`` to the axis (axial momentum per unit mass ``fuel_speed cos(angle)``),
+    mixing by ``profile`` over ``mixing_length`` to the fraction ``mixing_efficiency``.
+    ``ports`` (a sequence of :class:`FuelPort`) replaces that injector by any number of ports,
+    each taking its ``share`` of the fuel (shares sum to 1) with its own station, temperature,
+    speed, angle and mixing length (``None``: the values above). All ports mix by the same
+    ``profile`` (with their own angle: the Northam-Anderson profile depends on it) to the same
     ``mixing_efficiency``.
+
+    **Pilot.** ``pilot`` (a :class:`Pilot`) adds a second injectant species of the mechanism
+    (e.g. H2 for a hydrocarbon), with mass flow ``pilot.fraction`` times the main fuel mass flow;
+    it enters and mixes like a port. The combustion efficiency of the result stays defined on the
+    main fuel only: (main fuel mixed - main fuel left at the exit) / main fuel injected; the
+    pilot's own burning is not counted in it (and its mass not in the denominator).
     """
 
     mechanism: str = "kundu_jeta.yaml"

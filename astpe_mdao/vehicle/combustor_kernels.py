@@ -245,3 +245,188 @@ def frozen_mach(y, low, high, t_mid, Wk):
         cp += Yk * cp_R[k] * R_U / Wk[k]
     R = R_U * sYW
     return y[1].real / np.sqrt(cp / (cp - R) * R * T)
+
+
+# ------------------------------------------------------------------------------------------
+# One integration segment, x = a + span sigma, with everything that depends on x computed here:
+# the duct's linear piece and the additions' rates from their mixing-profile piece codes.
+#
+# segf (dtype of the run): [a, span, width, h0, slope, x0, cf, T_wall, Pr]
+#   (height h = h0 + slope (x - x0); A = width h, dA/dx = width slope, P = 2 (width + h))
+# addp (n_add, 6): [x0, length, mdot, u_axial, h0_injectant, c]; addc (n_add,): piece code
+# (:class:`astpe_mdao.vehicle.mixing.Profile` codes) with c its constant.
+
+# Rogers constants (AIAA 2010-1122 eq. 14, Henry and Anderson), as astpe_mdao.vehicle.mixing.
+_RA, _RB, _RC, _RD, _RF = 1.1703, 0.62925, 0.42632, 1.4615, 0.32655
+
+
+@njit(cache=True, error_model="numpy")
+def profile_slope(code, c, s):
+    """d eta/ds of a mixing-profile piece (codes of astpe_mdao.vehicle.mixing.Profile)."""
+    if code == 0:
+        return 0.0 * s
+    if code == 1:
+        return c + 0.0 * s
+    if code == 2:
+        return (_RA * s ** (_RB - 1.0) * (_RB - _RC * _RD * s ** _RD) * np.exp(-_RC * s ** _RD)
+                + _RF)
+    return (1.0 - c) + c * 0.176 / s
+
+
+@njit(cache=True, error_model="numpy")
+def _segment_args(sg, segf, addp, addc):
+    x = segf[0] + segf[1] * sg
+    h = segf[3] + segf[4] * (x - segf[5])
+    A = segf[2] * h
+    dA = segf[2] * segf[4] + 0.0 * x
+    P = 2.0 * (segf[2] + h)
+    n_add = addp.shape[0]
+    radd = np.empty(n_add, dtype=segf.dtype)
+    for i in range(n_add):
+        L = addp[i, 1]
+        s = (x - addp[i, 0]) / L
+        radd[i] = addp[i, 2] * profile_slope(addc[i], addp[i, 5], s) / L
+    return A, dA, P, radd
+
+
+@njit(cache=True, error_model="numpy")
+def segment_rhs(sg, y, segf, addp, addc, Yadd, heat, frozen, kd, Wk, c_min):
+    """d y / d sigma on the segment (span times the RHS)."""
+    A, dA, P, radd = _segment_args(sg, segf, addp, addc)
+    f = rhs(y, A, dA, P, radd, addp[:, 3].copy(), addp[:, 4].copy(), Yadd, segf[6], segf[7],
+            segf[8], heat, frozen, kd, Wk, c_min)
+    for i in range(f.shape[0]):
+        f[i] = segf[1] * f[i]
+    return f
+
+
+@njit(cache=True, error_model="numpy")
+def segment_jacobian(sg, y, segf, addp, addc, Yadd, heat, frozen, kd, Wk, c_min, complex_run):
+    """d(d y / d sigma)/dy on the segment."""
+    A, dA, P, radd = _segment_args(sg, segf, addp, addc)
+    J = jacobian(y, A, dA, P, radd, addp[:, 3].copy(), addp[:, 4].copy(), Yadd, segf[6],
+                 segf[7], segf[8], heat, frozen, kd, Wk, c_min, complex_run)
+    n = y.shape[0]
+    for i in range(n):
+        for j in range(n):
+            J[i, j] = segf[1] * J[i, j]
+    return J
+
+
+@njit(cache=True, error_model="numpy")
+def _lu(G, piv):
+    """In-place LU with partial pivoting, the pivot chosen on |Re| (so that a complex-step run
+    pivots as the real run). Returns False if a pivot's real part is zero."""
+    n = G.shape[0]
+    for k in range(n):
+        p = k
+        best = abs(G[k, k].real)
+        for i in range(k + 1, n):
+            v = abs(G[i, k].real)
+            if v > best:
+                best = v
+                p = i
+        if best == 0.0:
+            return False
+        piv[k] = p
+        if p != k:
+            for j in range(n):
+                tmp = G[k, j]
+                G[k, j] = G[p, j]
+                G[p, j] = tmp
+        inv = 1.0 / G[k, k]
+        for i in range(k + 1, n):
+            G[i, k] = G[i, k] * inv
+            f = G[i, k]
+            for j in range(k + 1, n):
+                G[i, j] = G[i, j] - f * G[k, j]
+    return True
+
+
+@njit(cache=True, error_model="numpy")
+def _lusolve(G, piv, b):
+    n = G.shape[0]
+    for k in range(n):
+        p = piv[k]
+        if p != k:
+            tmp = b[k]
+            b[k] = b[p]
+            b[p] = tmp
+    for i in range(n):
+        acc = b[i]
+        for j in range(i):
+            acc = acc - G[i, j] * b[j]
+        b[i] = acc
+    for i in range(n - 1, -1, -1):
+        acc = b[i]
+        for j in range(i + 1, n):
+            acc = acc - G[i, j] * b[j]
+        b[i] = acc / G[i, i]
+
+
+@njit(cache=True, error_model="numpy")
+def rosenbrock_attempt(t, h, y, f0, J, ft, use_ft, ta, tc, alpha, gam_i, gamma, m, e, rtol,
+                       atol, segf, addp, addc, Yadd, heat, frozen, kd, Wk, c_min, K, y_new,
+                       f_new):
+    """One Rosenbrock step attempt of :func:`astpe_mdao.chemistry.stiff.solve_stiff` (its
+    module docstring: C-form stages, error norm on real parts) for the segment RHS.
+
+    Writes the stages into ``K`` (s, n) and, when the error norm is <= 1, the new state into
+    ``y_new`` and its RHS into ``f_new``. Returns the error norm (inf: singular iteration
+    matrix or non-finite values).
+    """
+    n = y.shape[0]
+    s = ta.shape[0]
+    G = np.empty((n, n), dtype=y.dtype)
+    d = 1.0 / (h * gamma)
+    for i in range(n):
+        for j in range(n):
+            G[i, j] = -J[i, j]
+        G[i, i] = G[i, i] + d
+    piv = np.empty(n, dtype=np.int64)
+    if not _lu(G, piv):
+        return np.inf
+    arg = np.empty(n, dtype=y.dtype)
+    b = np.empty(n, dtype=y.dtype)
+    for i in range(s):
+        if i == 0:
+            for q in range(n):
+                b[q] = f0[q]
+        else:
+            for q in range(n):
+                acc = y[q]
+                for j in range(i):
+                    acc = acc + ta[i, j] * K[j, q]
+                arg[q] = acc
+            fi = segment_rhs(t + alpha[i] * h, arg, segf, addp, addc, Yadd, heat, frozen, kd,
+                             Wk, c_min)
+            for q in range(n):
+                acc = fi[q]
+                for j in range(i):
+                    acc = acc + (tc[i, j] / h) * K[j, q]
+                b[q] = acc
+        if use_ft and gam_i[i] != 0.0:
+            for q in range(n):
+                b[q] = b[q] + (h * gam_i[i]) * ft[q]
+        _lusolve(G, piv, b)
+        for q in range(n):
+            K[i, q] = b[q]
+    err2 = 0.0
+    for q in range(n):
+        acc = y[q]
+        ev = 0.0 * y[q]
+        for i in range(s):
+            acc = acc + m[i] * K[i, q]
+            ev = ev + e[i] * K[i, q]
+        y_new[q] = acc
+        sc = atol[q] + rtol[q] * max(abs(y[q].real), abs(acc.real))
+        v = ev.real / sc
+        err2 += v * v
+    err = np.sqrt(err2 / n)
+    if not np.isfinite(err):
+        return np.inf
+    if err <= 1.0:
+        fn = segment_rhs(t + h, y_new, segf, addp, addc, Yadd, heat, frozen, kd, Wk, c_min)
+        for q in range(n):
+            f_new[q] = fn[q]
+    return err

@@ -118,12 +118,18 @@ class Profile:
     slopes : tuple of callables ``s -> d eta/ds``
         The slope on each interval [0, k_1], [k_1, k_2], ..., [k_m, 1], as one analytic
         expression each (no branches), ``len(kinks) + 1`` of them.
+    codes : tuple of (int, float)
+        The same slopes as codes for the compiled combustor kernels
+        (:func:`astpe_mdao.vehicle.combustor_kernels.profile_slope`): (0, -) zero, (1, c) the
+        constant c, (2, -) the Rogers slope, (3, w) the Northam-Anderson log-law blend
+        (1 - w) + w 0.176 / s.
     """
 
     name: str
     curve: object
     kinks: tuple
     slopes: tuple
+    codes: tuple = ()
 
 
 def _const(c):
@@ -135,12 +141,14 @@ def profile(name, angle=0.0):
     in rad from the axis, or "linear")."""
     if name == "rogers":
         e_lin = _rogers_raw(S_LIN) / S_LIN
-        return Profile(name, rogers, (S_LIN, S_CAP), (_const(e_lin), _rogers_slope, _const(0.0)))
+        return Profile(name, rogers, (S_LIN, S_CAP), (_const(e_lin), _rogers_slope, _const(0.0)),
+                       ((1, e_lin), (2, 0.0), (0, 0.0)))
     if name == "northam_anderson":
         w = angle / (0.5 * np.pi)
         return Profile(
             name, lambda s: northam_anderson(s, angle), (_S0, _S1),
-            (_const(1.0 - w), lambda s: (1.0 - w) + w * 0.176 / s, _const(1.0 - w)))
+            (_const(1.0 - w), lambda s: (1.0 - w) + w * 0.176 / s, _const(1.0 - w)),
+            ((1, 1.0 - w), (3, w), (1, 1.0 - w)))
     if name == "linear":
-        return Profile(name, linear, (), (_const(1.0),))
+        return Profile(name, linear, (), (_const(1.0),), ((1, 1.0),))
     raise ValueError(f"mixing profile must be rogers, northam_anderson or linear: {name!r}")
