@@ -10,8 +10,10 @@ Run with ``OPENBLAS_NUM_THREADS=1 python benchmarks/combustor.py`` (optionally n
    piecewise between the same break stations as :func:`solve_combustor` (entry, duct
    stations, injector, mixing-profile kinks, end of mixing), with the same terminal choking
    event. BDF is run twice: with its own finite-difference Jacobian and with our analytic
-   :func:`combustor_jacobian` (numpy version); the fastest of the four variants (each Jacobian
-   with atol 1e-10 or 1e-3 rtol) at the required accuracy is the reference for the speed target.
+   Jacobian (the compiled :func:`~astpe_mdao.vehicle.combustor_kernels.jacobian`); the fastest
+   of the four variants (each Jacobian with atol 1e-10 or 1e-3 rtol) at the required accuracy
+   is the reference for the speed target. A variant that takes over ``BUDGET`` (60 s) is
+   abandoned and reported as failed.
 2. **ours, real**: :func:`astpe_mdao.vehicle.combustor.solve_combustor` (RODAS4 Rosenbrock with
    the analytic Jacobian, :mod:`astpe_mdao.chemistry.stiff`).
 3. **ours, complex step**: the same call with the entry temperature T0 + 1e-30 i; the
@@ -62,6 +64,7 @@ from astpe_mdao.vehicle.combustor import (
     MassAddition,
     MixtureGas,
     Walls,
+    _CompiledSegment,
     _segments,
     combustor_jacobian,
     rhs,
@@ -82,6 +85,7 @@ X_INJ, L_MIX, ETA_MIX = 0.05, 0.5, 0.9
 WALLS = Walls(cf=0.002, T_wall=1000.0)
 LADDER = (1e-2, 1e-3, 1e-4, 1e-5, 1e-6)
 ACCURACY = 1e-3  # exit T within 0.1 % of the truth
+BUDGET = 60.0  # s: a BDF rung that takes longer is abandoned (reported as failed)
 
 
 @dataclass
@@ -162,8 +166,12 @@ class CanteraRHS:
         g.set_unnormalized_mass_fractions(y[3:])
         g.TD = y[2], y[0]
 
+    deadline = float("inf")
+
     def __call__(self, x, y):
         self.calls += 1
+        if self.calls % 256 == 0 and time.perf_counter() > self.deadline:
+            raise TimeoutError(f"BDF took more than {BUDGET:.0f} s (abandoned)")
         g, Wk = self.g, self.Wk
         rho, u, T = y[0], y[1], y[2]
         Y = y[3:]
@@ -214,14 +222,14 @@ def solve_reference(prob, rtol, atol, analytic_jac):
 
     choke.terminal = True
     choke.direction = -1
-    jac = None
-    if analytic_jac:
-        def jac(x, y):
-            return combustor_jacobian(x, y, prob.gas, prob.duct, (prob.addition,), WALLS)
     y = prob.y0.copy()
     nst = njev = 0
     t = time.perf_counter()
-    for a, b in zip(breaks(prob)[:-1], breaks(prob)[1:], strict=True):
+    f.deadline = t + BUDGET
+    for a, b, seg_duct, seg_adds in _segments(prob.duct, (prob.addition,), X_END):
+        jac = None
+        if analytic_jac:  # our compiled Jacobian, in x (sigma = x with a = 0, span = 1)
+            jac = _CompiledSegment(prob.gas, 0.0, 1.0, seg_duct, seg_adds, WALLS, False).pair()[1]
         sol = solve_ivp(f, (a, b), y, method="BDF", rtol=rtol, atol=atol, jac=jac, events=choke)
         if sol.status != 0:
             raise RuntimeError(f"BDF: {sol.message} (status {sol.status}) at x = {sol.t[-1]}")
@@ -255,6 +263,8 @@ def solve_ours(prob, rtol, atol, complex_step=False):
 
 
 def warm_up(prob):
+    solve_ours(prob, 1e-3, 1e-10)  # loads (or compiles) the numba kernels
+    solve_ours(prob, 1e-3, 1e-10, complex_step=True)
     x, y = 0.3, prob.y0
     rhs(x, y, prob.gas, prob.duct, (prob.addition,), WALLS)
     rhs(x, y.astype(complex), prob.gas, prob.duct, (prob.addition,), WALLS)

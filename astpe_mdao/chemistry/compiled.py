@@ -110,25 +110,31 @@ def _power(C, a, c_min):
 
 @njit(cache=True, error_model="numpy")
 def _product(C, orders, c_min, dprod, want):
-    """prod_k C_k^orders_k and (``want``) its gradient into ``dprod`` (no division by C)."""
+    """prod_k C_k^orders_k and (``want``) its gradient into ``dprod`` (no division by C: the
+    partial for species j is the product of the other factors times d(C_j^a_j)/dC_j)."""
     K = C.shape[0]
     P = 1.0 + 0.0 * C[0]
+    m = 0
+    idx = np.empty(K, dtype=np.int64)
+    val = np.empty(K, dtype=C.dtype)
+    der = np.empty(K, dtype=C.dtype)
     for k in range(K):
         if orders[k] != 0.0:
-            v, _ = _power(C[k], orders[k], c_min)
+            v, dv = _power(C[k], orders[k], c_min)
+            idx[m] = k
+            val[m] = v
+            der[m] = dv
+            m += 1
             P = P * v
     if want:
         for j in range(K):
-            if orders[j] == 0.0:
-                dprod[j] = 0.0
-                continue
-            acc = 1.0 + 0.0 * C[0]
-            for k in range(K):
-                if k != j and orders[k] != 0.0:
-                    v, _ = _power(C[k], orders[k], c_min)
-                    acc = acc * v
-            _, dv = _power(C[j], orders[j], c_min)
-            dprod[j] = acc * dv
+            dprod[j] = 0.0
+        for a in range(m):
+            acc = der[a]
+            for b in range(m):
+                if b != a:
+                    acc = acc * val[b]
+            dprod[idx[a]] = acc
     return P
 
 
@@ -201,6 +207,7 @@ def rates(T, C, low, high, t_mid, nu_r, nu_p, o_f, o_r, rev, kind, A, b, Ea_R, A
     lnc = np.log(P_STANDARD / (GAS_CONSTANT * T))
     dpf = np.empty(K, dtype=C.dtype)
     dpr = np.empty(K, dtype=C.dtype)
+    dq = np.empty(K, dtype=C.dtype)
     for k in range(K):
         omega[k] = 0.0
         if want_jac:
@@ -255,17 +262,20 @@ def rates(T, C, low, high, t_mid, nu_r, nu_p, o_f, o_r, rev, kind, A, b, Ea_R, A
         if not want_jac:
             continue
         dq_dT = qf * dlnk - qr * (dlnk - dlnKc)
+        # d(qf - qr)/dC_j: concentration products, then the [M] dependence
+        for j in range(K):
+            d = kf * mult * dpf[j]
+            if rev[r] != 0.0:
+                d = d - kr * mult * dpr[j]
+            if kind[r] == 1:
+                d = d + eff[r, j] * (kf * Pf - kr * Pr_)
+            elif kind[r] >= 2:
+                d = d + eff[r, j] * dkdM * (Pf - Pr_ / Kc if rev[r] != 0.0 else Pf)
+            dq[j] = d
         for k in range(K):
             nu = nu_p[r, k] - nu_r[r, k]
             if nu == 0.0:
                 continue
             domega_dT[k] += nu * dq_dT
             for j in range(K):
-                d = kf * mult * dpf[j]
-                if rev[r] != 0.0:
-                    d = d - kr * mult * dpr[j]
-                if kind[r] == 1:
-                    d = d + eff[r, j] * (kf * Pf - kr * Pr_)
-                elif kind[r] >= 2:
-                    d = d + eff[r, j] * dkdM * (Pf - Pr_ / Kc if rev[r] != 0.0 else Pf)
-                domega_dC[k, j] += nu * d
+                domega_dC[k, j] += nu * dq[j]

@@ -82,10 +82,22 @@ class MixtureGas:
 
     NASA-7 species thermo; finite-rate mass production omega_k W_k from the mechanism's
     kinetics, or none when ``frozen``.
+
+    ``c_min`` [kmol/m^3] is the concentration below which fractional reaction orders are
+    regularised (:func:`astpe_mdao.chemistry.kinetics.regularized_power`). The kinetics default
+    (1e-20, where the rates match Cantera's down to chemically nothing) leaves C^f with slopes
+    ~f C^(f-1) of 1e11 and more as the fuel burns out, which the step-size control cannot
+    follow: on the Jet-A case (``cases/combustor_jeta.toml``, Kundu's fuel orders 0.25/1.5)
+    the march after the end of mixing took 2500 steps, 60 % of them rejected, and the exit
+    temperature scattered by 0.2 K between tolerances. With ``c_min`` = 1e-14 kmol/m^3 (a mole
+    fraction of ~3e-13 at 1 bar: chemically nothing as well) it takes 317 steps at rtol 1e-6
+    and the exit T agrees with the rtol-1e-8 solve to 3e-7 (2406.8653 K against 2406.8659 K;
+    c_min 1e-16, 1e-12 and 1e-10 give the same to 1e-6). Integer orders are not affected.
     """
 
     mech: object
     frozen: bool = False
+    c_min: float = 1e-14
 
     @property
     def molecular_weights(self):
@@ -118,7 +130,7 @@ class MixtureGas:
         from astpe_mdao.chemistry.kinetics import net_production_rates
 
         W = self.mech.molecular_weights
-        return net_production_rates(self.mech, T, rho * Y / W) * W
+        return net_production_rates(self.mech, T, rho * Y / W, self.c_min) * W
 
 
 @dataclass(frozen=True)
@@ -430,8 +442,8 @@ def combustor_jacobian(x, y, gas, duct, additions=(), walls=Walls()):
     M[0] = -rho / u * ddu
     M[3:] = np.eye(K)
     # dS/dy with S = rho Ydot(T, rho, Y).
-    dYdT, dYdY, dYdrho = mass_source_jacobian(gas.mech, T, rho, Y)
-    Ydot = mass_source(gas.mech, T, rho, Y)
+    dYdT, dYdY, dYdrho = mass_source_jacobian(gas.mech, T, rho, Y, c_min=gas.c_min)
+    Ydot = mass_source(gas.mech, T, rho, Y, c_min=gas.c_min)
     dS = np.zeros((K, n), dtype=dYdY.dtype)
     dS[:, 0] = Ydot + rho * dYdrho
     dS[:, 2] = rho * dYdT
@@ -514,8 +526,6 @@ class _CompiledSegment:
 
     def __init__(self, gas, a, span, duct, additions, walls, cplx):
         from astpe_mdao.chemistry.compiled import kernel_data
-        from astpe_mdao.chemistry.kinetics import C_MIN
-
         dt = complex if cplx else float
         mech = gas.mech
         K = mech.n_species
@@ -536,7 +546,7 @@ class _CompiledSegment:
         self.addc = np.array([0 if c is None else c[0] for c in codes], dtype=np.int64)
         self.Yadd = np.array([ad.Y for ad in additions], dtype=dt).reshape(len(additions), K)
         self.tail = (heat, bool(gas.frozen), kernel_data(mech),
-                     np.asarray(mech.molecular_weights, float), C_MIN)
+                     np.asarray(mech.molecular_weights, float), float(gas.c_min))
 
     def _kernel_adds(self, sg):
         """(addp, addc) with the Python-computed rates folded in as constant pieces."""
@@ -555,14 +565,26 @@ class _CompiledSegment:
 
         dt, cplx, segf, Yadd, tail = self.dt, self.cplx, self.segf, self.Yadd, self.tail
 
+        # numba's complex division raises ZeroDivisionError whatever the error model (real
+        # division gives inf): a garbage trial state of a rejected stage must not end the
+        # solve, so it becomes non-finite values, which the integrator rejects.
+        nan = np.full(len(tail[3]) + 3, np.nan, dtype=dt)
+
         def fun(sg, yy):
             addp, addc = self._kernel_adds(sg)
-            return ck.segment_rhs(sg, np.asarray(yy, dtype=dt), segf, addp, addc, Yadd, *tail)
+            try:
+                return ck.segment_rhs(sg, np.asarray(yy, dtype=dt), segf, addp, addc, Yadd,
+                                      *tail)
+            except ZeroDivisionError:
+                return nan.copy()
 
         def jac(sg, yy):
             addp, addc = self._kernel_adds(sg)
-            return ck.segment_jacobian(sg, np.asarray(yy, dtype=dt), segf, addp, addc, Yadd,
-                                       *tail, cplx)
+            try:
+                return ck.segment_jacobian(sg, np.asarray(yy, dtype=dt), segf, addp, addc,
+                                           Yadd, *tail, cplx)
+            except ZeroDivisionError:
+                return np.outer(nan, nan)
 
         if self.python_rates:
             return fun, jac, None
@@ -570,10 +592,13 @@ class _CompiledSegment:
         zero = np.zeros(len(tail[3]) + 3, dtype=dt)
 
         def attempt(t, h, y, f0, J, ft, tab, rtol, atol, K, y_new, f_new):
-            return ck.rosenbrock_attempt(
-                t, h, y, f0, J, zero if ft is None else ft, ft is not None, tab.a, tab.c,
-                tab.alpha, tab.gamma_i, tab.gamma, tab.m, tab.e, rtol, atol, segf, addp, addc,
-                Yadd, *tail, K, y_new, f_new)
+            try:
+                return ck.rosenbrock_attempt(
+                    t, h, y, f0, J, zero if ft is None else ft, ft is not None, tab.a, tab.c,
+                    tab.alpha, tab.gamma_i, tab.gamma, tab.m, tab.e, rtol, atol, segf, addp,
+                    addc, Yadd, *tail, K, y_new, f_new)
+            except ZeroDivisionError:
+                return np.inf
 
         return fun, jac, attempt
 

@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 
 from astpe_mdao.chemistry.compiled import kernel_data
-from astpe_mdao.chemistry.kinetics import C_MIN
 from astpe_mdao.chemistry.mechanism import load_mechanism
 from astpe_mdao.vehicle import combustor_kernels as ck
 from astpe_mdao.vehicle.combustor import (
@@ -45,7 +44,7 @@ def _kernel_args(x, gas, duct, add, walls, dt):
     return (dt(A), dt(dA), dt(P), np.array([add.rate(x)], dt), np.array([add.u_axial], dt),
             np.array([_injectant_h0(add, gas)], dt), np.array([add.Y], dt), dt(walls.cf),
             dt(walls.T_wall), dt(walls.Pr), True, False, kernel_data(mech),
-            np.asarray(mech.molecular_weights, float), C_MIN)
+            np.asarray(mech.molecular_weights, float), gas.c_min)
 
 
 def test_rhs_and_jacobian_equal_the_numpy_functions(case):
