@@ -42,14 +42,24 @@ def combustor_profiles(case, values, path):
     lines = a2.get_lines() + b2.get_lines()
     a2.legend(lines, [ln.get_label() for ln in lines], fontsize=8, loc="center right")
     a2.set_xlabel("x from the combustor entry, m")
+    # the duct's interior stations (throat, expansion breaks), each injectant's mixing region
+    stations = spec.duct(v["area_ratio"]).x[1:-1]
+    regions = [(pt.x, v["mixing_length"] if pt.mixing_length is None else pt.mixing_length)
+               for pt in spec.fuel_ports()]
+    if spec.pilot is not None:
+        pl = spec.pilot
+        regions.append((spec.fuel_ports()[0].x if pl.x is None else pl.x,
+                        v["mixing_length"] if pl.mixing_length is None else pl.mixing_length))
     for ax in (a1, a2):
-        ax.axvline(spec.constant_length, color="0.7", lw=0.8, ls=":")
-        ax.axvspan(spec.injector_x, spec.injector_x + v["mixing_length"], color="0.93")
+        for xs in stations:
+            ax.axvline(xs, color="0.7", lw=0.8, ls=":")
+        for x0, lm in regions:
+            ax.axvspan(x0, x0 + lm, color="0.5", alpha=0.12, lw=0)
         if r.ignition_x is not None:
             ax.axvline(r.ignition_x, color="C1", lw=0.8)
     fig.suptitle(
         f"{case.name}: {r.status}, combustion efficiency {r.combustion_efficiency:.3f}, "
-        f"phi = {v['phi']:g} (grey: mixing region; orange: ignition)",
+        f"phi = {v['phi']:g}\n(grey: mixing regions; dotted: duct stations; orange: ignition)",
         fontsize=9,
     )
     fig.tight_layout()

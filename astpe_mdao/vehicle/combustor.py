@@ -907,15 +907,134 @@ class CombustorSpec:
     fuel_speed: float = 300.0
     cf: float = 0.002
     T_wall: float | None = 1000.0
+    ports: tuple = ()
+    pilot: object = None
+    area_x: tuple | None = None
+    area_ratios: tuple | None = None
+
+    #: Tolerance on the sum of the port shares (they are then divided by their sum).
+    SHARE_TOL = 1e-6
+
+    def __post_init__(self):
+        for name in ("ports", "area_x", "area_ratios"):
+            v = getattr(self, name)
+            if v is not None and not isinstance(v, tuple):
+                object.__setattr__(self, name, tuple(np.ravel(v).tolist() if name != "ports"
+                                                     else v))
+        if self.ports:
+            total = sum(float(real(p.share)) for p in self.ports)
+            if not abs(total - 1.0) <= self.SHARE_TOL:
+                raise ValueError(f"CombustorSpec: the port shares must sum to 1, not {total:.9g}")
+            if any(not float(real(p.share)) > 0.0 for p in self.ports):
+                raise ValueError("CombustorSpec: every port share must be > 0")
+        if (self.area_x is None) != (self.area_ratios is None):
+            raise ValueError("CombustorSpec: area_x and area_ratios go together")
+        if self.area_x is not None:
+            xs = np.real(np.asarray(self.area_x, dtype=complex))
+            rs = np.real(np.asarray(self.area_ratios, dtype=complex))
+            if len(xs) != len(rs) or len(xs) < 2:
+                raise ValueError("CombustorSpec: area_x and area_ratios need the same length, "
+                                 ">= 2")
+            if xs[0] != 0.0 or not np.all(np.diff(xs) > 0.0):
+                raise ValueError("CombustorSpec: area_x must start at 0 and ascend strictly")
+            if rs[0] != 1.0 or not np.all(rs > 0.0) or not rs[-1] > 1.0:
+                raise ValueError("CombustorSpec: area_ratios must start at 1, stay > 0 and end "
+                                 "> 1")
+        L = float(real(self.length))
+        for p in self.fuel_ports() + ((self.pilot,) if self.pilot is not None else ()):
+            x0 = self.fuel_ports()[0].x if p.x is None else p.x
+            if not 0.0 <= float(real(x0)) < L:
+                raise ValueError(f"CombustorSpec: injection station {float(real(x0)):.6g} m is "
+                                 f"not inside the {L:.6g} m duct")
+        if self.pilot is not None and self.pilot.species == self.fuel:
+            raise ValueError("CombustorSpec: the pilot must be another species than the fuel")
+
+    @property
+    def length(self):
+        """Combustor length, m: the last area station, or constant + expanding length."""
+        if self.area_x is not None:
+            return self.area_x[-1]
+        return self.constant_length + self.expanding_length
+
+    def fuel_ports(self):
+        """The fuel ports: ``ports``, or the single injector as one port of share 1."""
+        if self.ports:
+            return tuple(self.ports)
+        return (FuelPort(x=self.injector_x, share=1.0),)
+
+    def duct(self, area_ratio):
+        """The :class:`Duct` at exit/entry area ratio ``area_ratio`` (may be complex)."""
+        h0 = self.entry_height
+        if self.area_x is None:
+            return Duct(
+                np.array([0.0, self.constant_length, self.length]),
+                np.array([h0 + 0.0 * area_ratio, h0 + 0.0 * area_ratio, h0 * area_ratio]),
+                self.width,
+            )
+        r = np.asarray(self.area_ratios)
+        scale = (area_ratio - 1.0) / (r[-1] - 1.0)
+        return Duct(np.asarray(self.area_x, dtype=float), h0 * (1.0 + (r - 1.0) * scale),
+                    self.width)
+
+
+@dataclass(frozen=True)
+class FuelPort:
+    """One fuel port of a :class:`CombustorSpec`.
+
+    Attributes
+    ----------
+    x : float
+        Station from the combustor entry, m.
+    share : float
+        Fraction of the fuel mass flow through this port (the shares of a spec sum to 1).
+    T, speed, angle, mixing_length : float or None
+        Static temperature [K], injection speed [m/s], angle to the axis [rad] and mixing length
+        [m]; ``None`` takes the spec's ``fuel_T``, ``fuel_speed``, ``injection_angle`` and the
+        mixing length (the ``mixing_length`` argument of :func:`run_combustor`, or the spec's).
+    """
+
+    x: float
+    share: float = 1.0
+    T: float | None = None
+    speed: float | None = None
+    angle: float | None = None
+    mixing_length: float | None = None
+
+
+@dataclass(frozen=True)
+class Pilot:
+    """A pilot injectant of a :class:`CombustorSpec`: a species of the mechanism other than the
+    fuel, with mass flow ``fraction`` times the main fuel mass flow.
+
+    ``x`` (default: the first fuel port's station), ``T``, ``speed``, ``angle`` and
+    ``mixing_length`` are as for :class:`FuelPort` (``None`` takes the spec's values).
+    """
+
+    species: str
+    fraction: float
+    x: float | None = None
+    T: float | None = None
+    speed: float | None = None
+    angle: float | None = None
+    mixing_length: float | None = None
 
 
 def run_combustor(spec, p_in, T_in, M_in, phi, area_ratio, mixing_length=None,
                   mixing_efficiency=None, rtol=1e-6, atol=1e-10, n_out=101):
     """Solve ``spec`` at an entry state and equivalence ratio; all arguments may be complex.
 
+    The fuel mass flow is mdot_f = phi f_st mdot_air (f_st the stoichiometric fuel/air mass
+    ratio, :func:`stoichiometric_fuel_air_ratio`; mdot_air the entry mass flow). Every fuel port
+    adds ``mixing_efficiency`` share mdot_f by its mixing profile (AIAA 2010-1122 eq. 15), the
+    pilot ``mixing_efficiency`` fraction mdot_f; ``mixing_length`` replaces the spec's mixing
+    length for the ports (and pilot) that do not set their own. ``area_ratio`` is the exit over
+    entry area (with an area profile it scales the profile's expansion; see
+    :class:`CombustorSpec`).
+
     Returns
     -------
     CombustorResult
+        ``combustion_efficiency`` refers to the main fuel only.
     """
     from astpe_mdao.chemistry.mechanism import load_mechanism
     from astpe_mdao.vehicle import mixing
@@ -925,16 +1044,14 @@ def run_combustor(spec, p_in, T_in, M_in, phi, area_ratio, mixing_length=None,
     names = list(mech.species_names)
     if spec.fuel not in names:
         raise ValueError(f"fuel {spec.fuel!r} is not a species of {spec.mechanism}")
+    if spec.pilot is not None and spec.pilot.species not in names:
+        raise ValueError(f"pilot {spec.pilot.species!r} is not a species of {spec.mechanism}")
     Y = air_mass_fractions(mech)
     Yf = np.zeros(len(names))
     Yf[names.index(spec.fuel)] = 1.0
     h0 = spec.entry_height
-    L = spec.constant_length + spec.expanding_length
-    duct = Duct(
-        np.array([0.0, spec.constant_length, L]),
-        np.array([h0 + 0.0 * area_ratio, h0 + 0.0 * area_ratio, h0 * area_ratio]),
-        spec.width,
-    )
+    L = spec.length
+    duct = spec.duct(area_ratio)
     W = 1.0 / np.sum(Y / mech.molecular_weights)
     rho = p_in * W / (R_U * T_in)
     cp = np.sum(Y * gas.cp_species(T_in))
@@ -943,13 +1060,27 @@ def run_combustor(spec, p_in, T_in, M_in, phi, area_ratio, mixing_length=None,
     mdot_fuel = phi * stoichiometric_fuel_air_ratio(mech, spec.fuel, Y) * rho * u * h0 * spec.width
     lm = spec.mixing_length if mixing_length is None else mixing_length
     eta = spec.mixing_efficiency if mixing_efficiency is None else mixing_efficiency
-    prof = mixing.profile(spec.profile, spec.injection_angle)
-    add = MassAddition.with_profile(
-        spec.injector_x, lm, eta * mdot_fuel, Yf, spec.fuel_T,
-        spec.fuel_speed * np.cos(spec.injection_angle), prof,
-    )
+
+    def addition(port, mdot, Yi):
+        angle = spec.injection_angle if port.angle is None else port.angle
+        speed = spec.fuel_speed if port.speed is None else port.speed
+        return MassAddition.with_profile(
+            port.x, lm if port.mixing_length is None else port.mixing_length, eta * mdot, Yi,
+            spec.fuel_T if port.T is None else port.T, speed * np.cos(angle),
+            mixing.profile(spec.profile, angle),
+        )
+
+    ports = spec.fuel_ports()
+    total = sum(p.share for p in ports)
+    adds = [addition(p, mdot_fuel * (p.share / total), Yf) for p in ports]
+    if spec.pilot is not None:
+        pl = spec.pilot
+        Yp = np.zeros(len(names))
+        Yp[names.index(pl.species)] = 1.0
+        adds.append(addition(replace(pl, x=ports[0].x if pl.x is None else pl.x),
+                             mdot_fuel * pl.fraction, Yp))
     return solve_combustor(
-        gas, duct, {"p": p_in, "T": T_in, "u": u, "Y": Y}, L, additions=(add,),
+        gas, duct, {"p": p_in, "T": T_in, "u": u, "Y": Y}, L, additions=tuple(adds),
         walls=Walls(cf=spec.cf, T_wall=spec.T_wall), fuel=names.index(spec.fuel),
         fuel_injected=mdot_fuel, rtol=rtol, atol=atol, n_out=n_out,
     )
