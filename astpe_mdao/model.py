@@ -113,21 +113,24 @@ class CombustorStudy(om.Group):
 
     def setup(self):
         from astpe_mdao.case import INPUTS, combustor_spec
-        from astpe_mdao.components.combustor import Combustor
+        from astpe_mdao.components.combustor import _SPEC_INPUTS, Combustor
 
         case = self.options["case"]
         c = case.vehicle.combustor
+        spec = combustor_spec(case.data["vehicle"])
         design = om.IndepVarComp()
         units = {"p_in": "Pa", "T_in": "K", "mixing_length": "m"}
         for name, (key, field) in INPUTS["combustor"].items():
             value = getattr(c, key.rsplit(".", 1)[1])
             design.add_output(name, value, units=units.get(name, "unitless"), desc=field.doc)
+        # the geometry and injection inputs, at the case's values (the spec's)
+        comb = Combustor(spec=spec, n_out=c.n_out, rtol=c.rtol)
+        for name, (u, desc) in _SPEC_INPUTS.items():
+            if name in INPUTS["combustor"] or not comb.has_spec_input(name):
+                continue
+            design.add_output(name, getattr(spec, name), units=u, desc=desc)
         self.add_subsystem("design", design, promotes=["*"])
-        self.add_subsystem(
-            "combustor",
-            Combustor(spec=combustor_spec(case.data["vehicle"]), n_out=c.n_out, rtol=c.rtol),
-            promotes=["*"],
-        )
+        self.add_subsystem("combustor", comb, promotes=["*"])
 
 
 def build_model(case):

@@ -4,10 +4,26 @@ The partials are complex step through the whole reacting-flow solve (the Rosenbr
 carries the perturbation; DESIGN.md section 4): one complex solve per input.
 """
 
+from dataclasses import replace
+
 import numpy as np
 import openmdao.api as om
 
 from astpe_mdao.vehicle.combustor import CombustorSpec, run_combustor
+
+#: Geometry and injection inputs: CombustorSpec field -> (units, desc). The spec gives the
+#: defaults; a field that the spec replaces (the lengths by an area profile, the injector
+#: station by fuel ports) is not an input.
+_SPEC_INPUTS = {
+    "width": ("m", "combustor width (constant)"),
+    "entry_height": ("m", "combustor entry height"),
+    "constant_length": ("m", "constant-area length from the entry"),
+    "expanding_length": ("m", "linearly expanding length to the exit"),
+    "injector_x": ("m", "fuel injector station from the entry"),
+    "fuel_T": ("K", "fuel static temperature at injection"),
+    "fuel_speed": ("m/s", "fuel injection speed"),
+    "injection_angle": ("rad", "fuel injection angle to the axis"),
+}
 
 #: Scalar outputs: name -> (units, desc).
 _SCALARS = {
@@ -31,6 +47,16 @@ class Combustor(om.ExplicitComponent):
         self.options.declare("n_out", types=int, default=61, lower=3, desc="profile stations")
         self.options.declare("rtol", types=float, default=1e-6, desc="integrator tolerance")
 
+    def has_spec_input(self, name):
+        """Whether the spec field ``name`` of ``_SPEC_INPUTS`` is an input (the lengths are not
+        with an area profile, the injector station is not with fuel ports)."""
+        spec = self.options["spec"]
+        if name in ("constant_length", "expanding_length"):
+            return spec.area_x is None
+        if name == "injector_x":
+            return not spec.ports
+        return name in _SPEC_INPUTS
+
     def setup(self):
         n = self.options["n_out"]
         spec = self.options["spec"]
@@ -48,20 +74,28 @@ class Combustor(om.ExplicitComponent):
             units="unitless",
             desc="mixed fraction of the fuel at the end of the mixing length",
         )
+        self._spec_inputs = [k for k in _SPEC_INPUTS if self.has_spec_input(k)]
+        for k in self._spec_inputs:
+            units, desc = _SPEC_INPUTS[k]
+            self.add_input(k, getattr(spec, k), units=units, desc=desc)
         for name, (units, desc) in _SCALARS.items():
             self.add_output(name, 0.0, units=units, desc=desc)
         self.add_output("x_profile", np.zeros(n), units="m", desc="profile stations")
         self.add_output("M_profile", np.zeros(n), units="unitless", desc="frozen Mach number")
         self.add_output("p_profile", np.zeros(n), units="Pa", desc="static pressure")
         self.add_output("T_profile", np.zeros(n), units="K", desc="static temperature")
-        self.declare_partials("*", "*", method="cs")
-        # Discrete outputs carry no derivative.
-        self.declare_partials(["ignition_x", "x_profile"], "*", dependent=False)
+        # cs through the whole solve; ignition_x is discrete, the stations move with the length
+        of = [k for k in _SCALARS if k != "ignition_x"] + ["M_profile", "p_profile", "T_profile"]
+        self.declare_partials(of, "*", method="cs")
+        lengths = [k for k in ("constant_length", "expanding_length") if k in self._spec_inputs]
+        if lengths:
+            self.declare_partials("x_profile", lengths, method="cs")
 
     def compute(self, inputs, outputs):
         o = self.options
+        spec = replace(o["spec"], **{k: inputs[k][0] for k in self._spec_inputs})
         r = run_combustor(
-            o["spec"],
+            spec,
             inputs["p_in"][0],
             inputs["T_in"][0],
             inputs["M_in"][0],
@@ -83,7 +117,7 @@ class Combustor(om.ExplicitComponent):
         i = int(np.argmin(np.real(r.mach)))
         outputs["M_min"] = r.mach[i]
         outputs["ignition_x"] = -1.0 if r.ignition_x is None else r.ignition_x
-        outputs["x_profile"] = np.real(r.x)
+        outputs["x_profile"] = r.x
         outputs["M_profile"] = r.mach
         outputs["p_profile"] = r.p
         outputs["T_profile"] = r.T

@@ -140,7 +140,8 @@ class Duct:
     Attributes
     ----------
     x : ndarray
-        Station positions from the combustor entry, m (ascending, real).
+        Station positions from the combustor entry, m (ascending in real part; complex in a
+        complex-step run when a station carries the perturbation).
     height : ndarray
         Duct height at the stations, m.
     width : float
@@ -153,8 +154,8 @@ class Duct:
 
     def geometry(self, x):
         """Area A, dA/dx and wetted perimeter P_w = 2 (w + h) at ``x`` (complex-safe)."""
-        xs = np.asarray(self.x, dtype=float)
-        i = min(max(int(np.searchsorted(xs, real(x), side="right")) - 1, 0), len(xs) - 2)
+        xs = np.asarray(self.x)  # may be complex (a station carrying a perturbation)
+        i = min(max(int(np.searchsorted(real(xs), real(x), side="right")) - 1, 0), len(xs) - 2)
         slope = (self.height[i + 1] - self.height[i]) / (xs[i + 1] - xs[i])
         h = self.height[i] + slope * (x - xs[i])
         return self.width * h, self.width * slope, 2.0 * (self.width + h)
@@ -367,11 +368,13 @@ def _real_parameters(duct, additions, walls):
     def cplx(v):
         return np.iscomplexobj(v)
 
-    if not (cplx(duct.height) or cplx(duct.width) or cplx(walls.cf) or cplx(walls.T_wall)
+    if not (cplx(duct.x) or cplx(duct.height) or cplx(duct.width) or cplx(walls.cf)
+            or cplx(walls.T_wall)
             or any(cplx(getattr(a, f)) for a in additions
                    for f in ("x0", "length", "mdot", "Y", "T", "u_axial"))):
         return duct, additions, walls
-    duct = replace(duct, height=np.real(duct.height), width=float(np.real(duct.width)))
+    duct = replace(duct, x=np.real(duct.x), height=np.real(duct.height),
+                   width=float(np.real(duct.width)))
     walls = replace(walls, cf=float(np.real(walls.cf)),
                     T_wall=None if walls.T_wall is None else float(np.real(walls.T_wall)))
     additions = tuple(
@@ -530,7 +533,7 @@ class _CompiledSegment:
         mech = gas.mech
         K = mech.n_species
         self.cplx, self.dt, self.adds = cplx, dt, additions
-        xs = np.asarray(duct.x, dtype=float)
+        xs = np.asarray(duct.x)
         heat = walls.T_wall is not None
         # the segment's duct is one linear piece (see _segments)
         self.segf = np.array([
@@ -614,7 +617,7 @@ def _segments(duct, additions, x_end):
     """
     L = real(x_end)
     cand = [0.0 + 0.0 * x_end, x_end]
-    cand += [xi for xi in np.asarray(duct.x, dtype=float)]
+    cand += list(np.asarray(duct.x))
     for ad in additions:
         cand += [ad.x0 + sk * ad.length for sk in ad.breakpoints()]
     breaks = []
@@ -629,11 +632,12 @@ def _segments(duct, additions, x_end):
     if real(breaks[-1]) < L:
         breaks.append(x_end)
     breaks[-1] = x_end
-    xs = np.asarray(duct.x, dtype=float)
+    xs = np.asarray(duct.x)
+    xr = real(xs)
     segs = []
     for a, b in zip(breaks[:-1], breaks[1:], strict=True):
         m = 0.5 * (real(a) + real(b))
-        i = int(np.clip(np.searchsorted(xs, m, side="right") - 1, 0, len(xs) - 2))
+        i = min(max(int(np.searchsorted(xr, m, side="right")) - 1, 0), len(xs) - 2)
         seg_duct = replace(duct, x=xs[i:i + 2], height=np.asarray(duct.height)[i:i + 2])
         seg_adds = tuple(ad.on_piece((m - real(ad.x0)) / real(ad.length)) for ad in additions)
         segs.append((a, b, seg_duct, seg_adds))
@@ -739,8 +743,10 @@ def solve_combustor(
 
     choke.terminal = True
     choke.direction = -1
-    x_eval = np.linspace(0.0, x_end, n_out)
-    xs, ys, nfev, njev, nst = [], [], 0, 0, 0
+    # output stations at fixed fractions of the length (they move with a complex x_end)
+    x_eval = np.linspace(0.0, 1.0, n_out) * x_end
+    xe_r = real(x_eval)
+    out_idx, out_y, nfev, njev, nst = [], [], 0, 0, 0
     cplx = (np.iscomplexobj(y0) or np.iscomplexobj(x_end)
             or _real_parameters(duct, additions, walls)[0] is not duct)
     y = y0.astype(complex) if cplx else y0
@@ -759,10 +765,13 @@ def solve_combustor(
             def jac(sg, yy, a=a, span=span, d=seg_duct, ad=seg_adds):
                 return span * combustor_jacobian(a + span * sg, yy, gas, d, ad, walls)
 
-        # Every segment reports its own start and end (the start duplicates the previous end
-        # and is dropped below), plus the output stations strictly inside it.
-        inside = x_eval[(x_eval > real(a)) & (x_eval < real(b))]
-        te = np.concatenate([[0.0], (inside - a) / span, [1.0]])
+        # The output stations in (a, b], each at its own (complex) position: a station at the
+        # segment's end is evaluated here, since a complex-step run moves stations and breaks
+        # differently (the end is y(b) + f (x_station - b) then, solve_stiff's t_eval rule).
+        idx = np.nonzero((xe_r > real(a)) & (xe_r <= real(b)))[0]
+        sg = (x_eval[idx] - a) / span
+        sg = np.minimum(real(sg), 1.0) + (1j * np.imag(sg) if np.iscomplexobj(sg) else 0.0)
+        te = np.concatenate([[0.0], sg, [1.0]])
         sol = solve_stiff(fun, jac, (0.0, 1.0), y, rtol=rtol, atol=atol, t_eval=te,
                           events=choke, attempt=attempt)
         nfev, njev, nst = nfev + sol.n_fev, njev + sol.n_jev, nst + sol.n_steps
@@ -772,16 +781,14 @@ def solve_combustor(
                 f"thermal choking: the frozen Mach number reaches 1 at x = {xc:.4g} m of a "
                 f"{real(x_end):.4g} m combustor (the inlet would unstart)"
             )
-        keep = slice(1, None) if xs else slice(None)
-        xs.append((a + span * np.asarray(sol.t))[keep])
-        ys.append(np.asarray(sol.y)[:, keep])
+        out_idx.append(idx)
+        out_y.append(np.asarray(sol.y)[:, 1:1 + idx.size])
         y = sol.y[:, -1]
-    x = np.concatenate(xs)
-    Ys = np.concatenate(ys, axis=1)
-    # One output per requested station: the nearest computed station (the break stations
-    # added to the grid coincide with a requested one to rounding, or are dropped).
-    sel = np.array([int(np.argmin(np.abs(real(x) - xe))) for xe in x_eval])
-    x, Ys = x_eval.astype(float), Ys[:, sel]
+    Ys = np.empty((len(y0), n_out), dtype=np.result_type(y, y0))
+    Ys[:, 0] = y0
+    for idx, yy in zip(out_idx, out_y, strict=True):
+        Ys[:, idx] = yy
+    x = x_eval
     p = np.array([_pressure(Ys[:, i], gas) for i in range(Ys.shape[1])])
     mach = np.array([frozen_mach(Ys[:, i], gas) for i in range(Ys.shape[1])])
     ye = Ys[:, -1]

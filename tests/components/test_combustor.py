@@ -34,7 +34,7 @@ def test_complex_step_partials_match_central_differences():
     section 4); both at rtol 1e-10 so that the differences' integration noise stays below their
     truncation error at a relative step of 1e-4."""
     prob = om.Problem(reports=False)
-    prob.model.add_subsystem("c", Combustor(spec=SPEC, n_out=6, rtol=1e-10), promotes=["*"])
+    prob.model.add_subsystem("c", Combustor(spec=SPEC, n_out=7, rtol=1e-10), promotes=["*"])
     prob.setup(force_alloc_complex=True)
     for k, v in dict(p_in=1e5, T_in=1200.0, M_in=2.5, phi=0.4, area_ratio=1.5).items():
         prob.set_val(k, v)
@@ -43,6 +43,8 @@ def test_complex_step_partials_match_central_differences():
                                out_stream=None)
     worst, largest = 0.0, 0.0
     for (of, wrt), d in data["c"].items():
+        if "J_fwd" not in d:  # not declared (ignition_x; the stations but for the lengths)
+            continue
         # in the natural scale: relative change of the output per relative change of the input
         # (mdot_exit does not depend on the area ratio: its partial is ~1e-10 and FD noise)
         sc = np.abs(prob.get_val(wrt)) / np.maximum(np.abs(prob.get_val(of)), 1e-300)[:, None]
