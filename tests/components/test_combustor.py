@@ -28,7 +28,6 @@ def test_outputs_equal_the_physics():
     assert prob.get_val("ignition_x")[0] > 0.02
 
 
-@pytest.mark.slow
 def test_complex_step_partials_match_central_differences():
     """The cs partials through the whole reacting solve against central differences (DESIGN.md
     section 4); both at rtol 1e-10 so that the differences' integration noise stays below their

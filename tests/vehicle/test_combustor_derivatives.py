@@ -33,7 +33,6 @@ def base():
     return outputs(r)
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("name", ["T_in", "p_in", "phi", "area_ratio"])
 def test_complex_step_matches_central_differences(base, name):
     a = dict(BASE)
@@ -50,3 +49,24 @@ def test_complex_step_matches_central_differences(base, name):
     scale = BASE[name] / np.abs(base)  # d ln(out) / d ln(x)
     assert np.all(np.abs(d_cs * scale) > 5e-4)  # every output responds: the test can fail
     np.testing.assert_allclose(d_cs * scale, d_fd * scale, rtol=0, atol=3e-5)
+
+
+@pytest.mark.parametrize("field", ["constant_length", "expanding_length", "injector_x", "width",
+                                   "entry_height", "fuel_T", "fuel_speed"])
+def test_geometry_and_injection_derivatives(base, field):
+    """The duct stations, the injector station and the injectant state carry a complex step
+    too (the breaks of the piecewise march move with them). Measured: 2e-8 of the output per
+    relative change."""
+    from dataclasses import replace
+
+    v = getattr(SPEC, field)
+    r = run_combustor(replace(SPEC, **{field: v + 1e-30j}), *BASE.values(), n_out=11)
+    d_cs = outputs(r).imag / 1e-30
+    h = 1e-3 * v
+    up = outputs(run_combustor(replace(SPEC, **{field: v + h}), *BASE.values(), rtol=1e-10,
+                               n_out=11))
+    dn = outputs(run_combustor(replace(SPEC, **{field: v - h}), *BASE.values(), rtol=1e-10,
+                               n_out=11))
+    scale = v / np.abs(base)
+    assert np.max(np.abs(d_cs) * scale) > 1e-3
+    np.testing.assert_allclose(d_cs * scale, (up - dn) / (2 * h) * scale, rtol=0, atol=1e-6)

@@ -33,8 +33,8 @@ the heat release of the fuel that is still mixing competes with the area increas
 the expansion ratio and the mixing length both matter. Thresholds measured around the baseline:
 phi = 0.84 still burns (M_min 1.039) and phi = 0.86 chokes (at 0.854 m), so the choking threshold
 is 2-5 % above the baseline phi and the +10 % step is 5-7 % beyond it; L_mix = 0.45 m (chokes
-at 0.849 m) and AR = 1.9 (chokes at 0.867 m) already choke. The six solves take one
-to two minutes, so the module is marked slow.
+at 0.849 m) and AR = 1.9 (chokes at 0.867 m) already choke. The six solves take about 3 s
+(compiled kernels; they took one to two minutes with the numpy functions).
 """
 
 import re
@@ -54,8 +54,6 @@ from astpe_mdao.vehicle.combustor import (
     Walls,
     solve_combustor,
 )
-
-pytestmark = pytest.mark.slow
 
 MECH = Path(__file__).resolve().parents[2] / "astpe_mdao/chemistry/mechanisms"
 #: Stoichiometric Jet-A/air mass ratio for C12H23 + 17.75 (O2 + 3.76 N2).
