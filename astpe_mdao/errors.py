@@ -25,6 +25,16 @@ class InletUnstartError(AstpeAnalysisError):
     """The inlet cannot swallow its shock system (subsonic flow inside, or a detached ramp)."""
 
 
+class NozzleFlowError(AstpeAnalysisError):
+    """The nozzle flow leaves the range of the isentropic method of characteristics: it would
+    compress to subsonic speed or expand to vacuum."""
+
+
+class NozzleShockError(NozzleFlowError):
+    """Characteristics of one family cross in the nozzle's isentropic method of characteristics:
+    a shock forms (e.g. an overexpanded jet's reflected compressions), which it does not model."""
+
+
 class ConvergenceError(AstpeAnalysisError):
     """An iterative physical solve (shock angle, Taylor-Maccoll shooting, ...) did not converge."""
 

@@ -11,3 +11,7 @@ from astpe_mdao.vehicle.nozzle.moc import minimum_length_nozzle as minimum_lengt
 from astpe_mdao.vehicle.nozzle.moc import throat_fluxes as throat_fluxes
 from astpe_mdao.vehicle.nozzle.moc import truncate_nozzle as truncate_nozzle
 from astpe_mdao.vehicle.nozzle.moc import wall_axial_force as wall_axial_force
+from astpe_mdao.vehicle.nozzle.sern import SernFlow as SernFlow
+from astpe_mdao.vehicle.nozzle.sern import SernMesh as SernMesh
+from astpe_mdao.vehicle.nozzle.sern import sern_flow as sern_flow
+from astpe_mdao.vehicle.nozzle.sern import straight_ramp as straight_ramp

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from astpe_mdao.csmath import cs_arctan2, cs_interp, cs_where, real, result_dtype
+from astpe_mdao.errors import ConvergenceError, NozzleFlowError
 from astpe_mdao.gasdynamics.expansion import nu_max, prandtl_meyer, prandtl_meyer_inverse
 from astpe_mdao.vehicle.nozzle.moc import MOCMesh, _state, throat_fluxes, wall_axial_force
 
@@ -107,7 +108,7 @@ def _wall_point(wall, xb, yb, apb, kplus, gamma, x0, nmax):
         th = cs_arctan2(dyw, 1.0 + 0.0 * dyw)
         nu = th - kplus
         if not 0.0 <= real(nu) < nmax:
-            raise ValueError(
+            raise NozzleFlowError(
                 f"wall: the flow at x = {real(x):.6g} would need nu = {real(nu):.6g} rad, "
                 f"outside [0, nu_max = {nmax:.6g}) (compression to subsonic or expansion to "
                 "vacuum); the MOC cannot continue"
@@ -122,7 +123,8 @@ def _wall_point(wall, xb, yb, apb, kplus, gamma, x0, nmax):
             yw, dyw = wall(x)
             th = cs_arctan2(dyw, 1.0 + 0.0 * dyw)
             return x, yw, th, th - kplus
-    raise ValueError("wall: the wall unit process did not converge (C+ does not meet the wall)")
+    raise ConvergenceError(
+        "wall: the wall unit process did not converge (C+ does not meet the wall)")
 
 
 def wall_nozzle_flow(wall, x_end, gamma=1.4, n=30, throat_height=1.0, mach_throat=1.0,
@@ -158,7 +160,9 @@ def wall_nozzle_flow(wall, x_end, gamma=1.4, n=30, throat_height=1.0, mach_throa
     Raises
     ------
     ValueError
-        For bad arguments, or when the flow would compress to subsonic / expand to vacuum.
+        For bad arguments.
+    NozzleFlowError
+        The flow would compress to subsonic speed or expand to vacuum.
     """
     if isinstance(wall, tuple):
         wall = piecewise_linear_wall(*wall)

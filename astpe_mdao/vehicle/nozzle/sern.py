@@ -1,0 +1,576 @@
+"""Single-expansion ramp nozzle (SERN) of the scramjet by the planar method of characteristics.
+
+Same flow model and conventions as :mod:`.moc` and :mod:`.analysis`: steady, planar, irrotational,
+homentropic flow of a calorically perfect gas (the frozen combustor exhaust), Riemann invariants
+K- = theta + nu along C- and K+ = theta - nu along C+, straight characteristic segments with the
+average of the characteristic angles at their ends (Anderson, J. D., *Modern Compressible Flow*,
+3rd ed., McGraw-Hill, 2003, secs. 11.3-11.5).
+
+Geometry (body frame, per unit depth). The combustor exit is the line x = 0, 0 <= y <= h, with a
+uniform supersonic state (Mach ``mach_entry`` > 1, theta = 0). The upper wall is the aftbody
+ramp y = y_w(x) (y_w(0) = h, y_w'(0+) > 0, so its start is a corner with a centred
+Prandtl-Meyer fan; a piecewise-linear ramp also carries the control flap). The lower wall is the
+flat cowl y = 0 from x = 0 to its trailing edge (the lip) at x = ``cowl_length``. Downstream of the
+lip the lower edge of the exhaust is a free boundary with the external flow under the vehicle.
+
+Unit processes.
+
+* Entry and ramp corner: as :func:`~astpe_mdao.vehicle.nozzle.analysis.wall_nozzle_flow` with
+  ``mach_throat = mach_entry``: the entry flow is uniform up to the Mach line of the corner (the
+  entry characteristic of the uniform flow), the corner fan has ``n`` C- characteristics with
+  K+ = -nu(M_c) (Anderson 2003 secs. 11.5 and 11.7).
+* Ramp: wall unit process (theta = arctan y_w', nu = theta - K+ of the incoming C+; Anderson 2003
+  sec. 11.5), each wall point starting a new C-.
+* Cowl: wall unit process on the flat wall (theta = 0, nu = K-), identical to the symmetry-line
+  process of a symmetric nozzle (the cowl is a streamline).
+* Lip: the state just upstream of the lip is interpolated along the cowl (K- linear in x between
+  the last cowl point and the landing point of the next C-; first order in the net spacing). If
+  the lip pressure p_l is above p_ext, a centred Prandtl-Meyer expansion of the C+ family at the
+  lip, discretised into its leading Mach wave (the state p_l) and ``n_lip`` rays with equal
+  steps in nu up to nu(p_ext), all with K- = K-_lip (the counterpart at the lower boundary of
+  the ramp-corner fan; Anderson 2003 sec. 11.8, Zucrow, M. J. and Hoffman, J. D., *Gas
+  Dynamics*, vol. 2, Wiley, 1977, ch. 16), turns the flow by nu(p_ext) - nu(p_l) away from the
+  jet. If p_ext >= p_l (to within a spread of 1e-6 rad) the lip wave is a single wave at the
+  downstream state: for p_ext > p_l an isentropic compression, the weak-wave approximation of
+  the lip shock (entropy rise third order in the turning angle, Anderson 2003 sec. 4.6),
+  accurate for a weakly overexpanded jet only.
+* Free boundary (constant pressure, Anderson 2003 sec. 11.8 "free-pressure boundary", Zucrow and
+  Hoffman 1977 ch. 16): p = p_ext fixes nu = nu_ext by the isentropic relation; the flow angle
+  follows from the C- compatibility, theta = K- - nu_ext; the point is where the incoming C-
+  meets the boundary streamline from the previous boundary point, whose slope is the average of
+  the flow angles at its ends. p_ext is a given constant here; the vehicle model is to iterate
+  it on the local external pressure under the aftbody (e.g. the pressure behind the flow
+  deflection of the external stream by the computed boundary angle).
+
+Extent. Ramp points are computed up to the first one at or beyond x_end (the ramp is cut there
+by interpolation); the rest of the net is marched until the lower boundary passes x_end, so that
+every vertical line 0 < x <= x_end ends on the ramp and on the lower boundary (unless a shock
+forms, below). Points downstream of x_end that would fold are dropped.
+
+Shocks. Compression waves (an expansion reflected from the free boundary, or a concave ramp or
+flap) can make characteristics of one family cross: a shock forms, which this isentropic MOC
+does not model. If that happens at x <= x_end a ValueError says so. It happens for a jet that is
+not strongly underexpanded: with p_ext near the lip pressure the ramp-corner fan reflects from
+the free boundary as converging compression waves within a few entry heights.
+
+Net storage (band, extending that of :mod:`.analysis`). C+ number j = 0, 1, ... (j = 0: the
+entry line seen as the corner fan) holds the points k = klow(j) .. kw, kw = B + n, B = n_lip;
+klow = B on the cowl, one less for each lip wave after the first (all at the lip), then
+constant on the free boundary; k = kw is the ramp. Point (j, k) follows from (j - 1, k + 1)
+along C- and (j, k - 1) along C+; the net is marched along anti-diagonals 2 j + k = const
+(vectorised).
+
+Accuracy. The internal flow is that of :func:`~astpe_mdao.vehicle.nozzle.analysis.wall_nozzle_flow`
+(identical points). The net carries point states, so the mass flow across a line is first order
+in 1/n for a supersonic entry (about 2.3 % at n = 10, 0.55 % at n = 40 for M_c = 2.5).
+
+Non-dimensionalisation: lengths in the units of ``height`` (h), p by p0, forces per unit depth by
+p0 h, moments by p0 h^2, mass flows by rho0 a0 h (p0, rho0, a0: stagnation state of the exhaust).
+
+Complex step: ``mach_entry``, ``p_ext``, ``cowl_length``, ``gamma``, ``height`` and the ramp (for
+example through :func:`straight_ramp`) may be complex; every branch is decided on real parts.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from astpe_mdao.csmath import cs_arctan2, cs_where, real, result_dtype
+from astpe_mdao.errors import NozzleFlowError, NozzleShockError
+from astpe_mdao.gasdynamics.expansion import nu_max, prandtl_meyer, prandtl_meyer_inverse
+from astpe_mdao.vehicle.nozzle.analysis import _wall_point, piecewise_linear_wall
+from astpe_mdao.vehicle.nozzle.moc import _state, throat_fluxes
+
+__all__ = ["SernFlow", "SernMesh", "sern_flow", "straight_ramp"]
+
+# Lip-fan spread (rad) below which the lip wave is a single wave (the rays would coincide).
+_FAN_MIN = 1e-6
+_FOLD = ("characteristics of one family cross (the net folds): the compression waves, e.g. "
+         "those reflected from the free boundary of an overexpanded jet, coalesce into a shock, "
+         "which the isentropic MOC does not model; shorten the ramp or lower p_ext")
+
+
+@dataclass(frozen=True)
+class SernMesh:
+    """All computed points of the characteristic net (flat arrays).
+
+    Attributes
+    ----------
+    j, k : ndarray of int
+        C+ number and band index of the point (see the module docstring).
+    x, y : ndarray
+        Position (units of h).
+    theta, nu, mach, p_p0 : ndarray
+        Flow angle and Prandtl-Meyer angle (radians), Mach number, p/p0.
+    triangles : ndarray of int, shape (m, 3)
+        Triangles of the net (indices into the flat arrays; cells split along a diagonal,
+        zero-area cells of the lip fan left out), for contour plots and line interpolation.
+    """
+
+    j: np.ndarray
+    k: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    theta: np.ndarray
+    nu: np.ndarray
+    mach: np.ndarray
+    p_p0: np.ndarray
+    triangles: np.ndarray
+
+
+@dataclass(frozen=True)
+class SernFlow:
+    """Method-of-characteristics solution of the single-expansion ramp nozzle.
+
+    Attributes
+    ----------
+    x_wall, y_wall, theta_wall, mach_wall, p_wall : ndarray
+        Ramp points from the corner (state downstream of the fan) to x_end (the last point
+        interpolated at x_end): position, flow angle, Mach number, p/p0.
+    x_cowl, p_cowl : ndarray
+        Cowl points (y = 0) from the entry foot to the lip, and p/p0 there (the last point is the
+        lip, upstream of the lip wave; without a lip, to the last computed cowl point).
+    x_free, y_free, theta_free, p_free : ndarray
+        Free boundary from the lip (downstream of the lip wave) to the last computed point
+        (empty if the ramp ends before the cowl lip is reached by the net); p_free = p_ext.
+    p_lip : scalar
+        p/p0 just upstream of the lip (the last entry of ``p_cowl``); nan if no lip is reached.
+    axial_force : scalar
+        Integral of p dy along the ramp over p0 h: the axial pressure force of the exhaust on the
+        ramp, positive in -x (upstream), i.e. the ramp thrust.
+    normal_force : scalar
+        Integral of p dx along the ramp over p0 h: the normal pressure force of the exhaust on the
+        ramp, positive in +y (away from the cowl: lift for a ramp on the vehicle's underside).
+    pitching_moment : scalar
+        Integral of p ((x - x_ref) dx + (y - y_ref) dy) along the ramp over p0 h^2: the moment of
+        the exhaust pressure on the ramp about ``moment_point`` = (x_ref, y_ref), positive
+        counter-clockwise in the (x downstream, y up) plane, i.e. about +z = x cross y (nose-down
+        for a vehicle flying towards -x).
+    mass_entry, thrust_entry : scalar
+        Entry mass flow over rho0 a0 h and axial stream thrust over p0 h.
+    mesh : SernMesh
+        All computed net points.
+    n_lines : int
+        Number of C+ characteristics marched.
+    gamma, height, mach_entry, p_ext, cowl_length : scalar
+        Inputs.
+    """
+
+    x_wall: np.ndarray
+    y_wall: np.ndarray
+    theta_wall: np.ndarray
+    mach_wall: np.ndarray
+    p_wall: np.ndarray
+    x_cowl: np.ndarray
+    p_cowl: np.ndarray
+    x_free: np.ndarray
+    y_free: np.ndarray
+    theta_free: np.ndarray
+    p_free: np.ndarray
+    p_lip: complex
+    axial_force: complex
+    normal_force: complex
+    pitching_moment: complex
+    mass_entry: complex
+    thrust_entry: complex
+    mesh: SernMesh
+    n_lines: int
+    gamma: complex
+    height: complex
+    mach_entry: complex
+    p_ext: complex
+    cowl_length: complex
+    _ramp: object = field(default=None, repr=False, compare=False)
+
+    def vertical_profile(self, x):
+        """States on the line x = const across the net, sorted in y (lower boundary to ramp).
+
+        Every triangle edge whose real end abscissae bracket x (half-open) gives one point, with
+        theta and nu interpolated linearly (the net is piecewise linear on its triangles).
+
+        Parameters
+        ----------
+        x : scalar
+            Abscissa (units of h), 0 < x <= min(x_end, last lower-boundary point).
+
+        Returns
+        -------
+        y, theta, mach : ndarray
+            For :func:`~astpe_mdao.vehicle.nozzle.moc.line_fluxes`.
+        """
+        m = self.mesh
+        x_low = self.x_free[-1] if len(self.x_free) else self.x_cowl[-1]
+        x_max = min(real(x_low), real(self.x_wall[-1]))
+        if not 0.0 < real(x) <= x_max:
+            raise ValueError(
+                f"x must lie in (0, {x_max:.6g}] (inside the net, up to the ramp end), got {x!r}"
+            )
+        y_top = self._ramp(x)[0]
+        t = m.triangles
+        e = np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]])
+        e = np.unique(np.sort(e, axis=1), axis=0)
+        a, b = e[:, 0], e[:, 1]
+        lo = np.minimum(real(m.x[a]), real(m.x[b]))
+        hi = np.maximum(real(m.x[a]), real(m.x[b]))
+        sel = (lo <= real(x)) & (real(x) < hi)
+        a, b = a[sel], b[sel]
+        s = (x - m.x[a]) / (m.x[b] - m.x[a])
+        yc = m.y[a] + s * (m.y[b] - m.y[a])
+        tc = m.theta[a] + s * (m.theta[b] - m.theta[a])
+        nc = m.nu[a] + s * (m.nu[b] - m.nu[a])
+        order = np.argsort(real(yc), kind="stable")
+        if real(x) <= real(self.cowl_length) or not len(self.x_free):
+            y_low = 0.0
+        else:
+            y_low = np.interp(real(x), real(self.x_free), real(self.y_free))
+        if (yc.size < 2 or abs(real(yc[order[-1]]) - real(y_top)) > 1e-9 * real(self.height)
+                or abs(real(yc[order[0]]) - y_low) > 1e-9 * real(self.height)):
+            raise ValueError(f"x = {real(x):.6g}: the net does not span the exhaust there (it "
+                             "ends at its last lower-boundary point or where a shock forms)")
+        return yc[order], tc[order], prandtl_meyer_inverse(nc[order], self.gamma)
+
+
+def straight_ramp(ramp_angle, height=1.0):
+    """Straight ramp y = h + tan(ramp_angle) x as a wall callable ``x -> (y, dy/dx)``.
+
+    Parameters
+    ----------
+    ramp_angle : scalar
+        Ramp angle (radians), 0 < ramp_angle < pi/2 (real or complex).
+    height : scalar, optional
+        Entry height h (y of the ramp at x = 0).
+    """
+    if np.ndim(ramp_angle) != 0 or not 0.0 < real(ramp_angle) < 0.5 * np.pi:
+        raise ValueError(f"ramp_angle must be a scalar in (0, pi/2) rad, got {ramp_angle!r}")
+    slope = np.tan(ramp_angle)
+
+    def ramp(x):
+        return height + slope * x, slope + 0.0 * x
+
+    return ramp
+
+
+def _mach_from_p(p_p0, gamma):
+    """Isentropic Mach number at p/p0 (inverse of Anderson 2003 eq. 3.30)."""
+    return np.sqrt(2.0 / (gamma - 1.0) * (p_p0 ** (-(gamma - 1.0) / gamma) - 1.0))
+
+
+def _check(name, value, ok, allowed):
+    if np.ndim(value) != 0:
+        raise ValueError(f"{name} must be a scalar, got shape {np.shape(value)}")
+    if not ok(real(value)):
+        raise ValueError(f"{name} must be {allowed}, got {value!r}")
+
+
+def sern_flow(ramp, x_end, mach_entry, p_ext, cowl_length, gamma=1.4, n=30, height=1.0,
+              n_lip=None, moment_point=(0.0, 0.0), max_lines=100000):
+    """Flow in a single-expansion ramp nozzle with a cowl and a constant-pressure free boundary.
+
+    Parameters
+    ----------
+    ramp : callable or tuple of two arrays
+        ``ramp(x) -> (y, dy/dx)`` for x >= 0 (complex-safe if derivatives are wanted; e.g.
+        :func:`straight_ramp`), or ``(x_points, y_points)`` of a piecewise-linear ramp (with
+        the flap as its last segment). y(0) must equal ``height`` and y'(0+) must be > 0.
+    x_end : scalar
+        Axial end of the ramp (flap trailing edge), > 0.
+    mach_entry : scalar
+        Uniform Mach number M_c > 1 of the combustor exit (flow angle 0).
+    p_ext : scalar
+        External pressure over the exhaust stagnation pressure, 0 < p_ext < p*/p0 (the free
+        boundary must be supersonic); a constant here.
+    cowl_length : scalar
+        Axial position of the cowl trailing edge (the lip), >= 0. When the net does not reach
+        the lip before x_end no free boundary forms (``x_free`` is empty).
+    gamma : scalar, optional
+        Ratio of specific heats (> 1).
+    n : int, optional
+        Number of characteristics of the ramp-corner fan (>= 2).
+    height : scalar, optional
+        Entry height h > 0 (ramp to cowl at x = 0).
+    n_lip : int, optional
+        Number of rays of the lip expansion fan after its leading Mach wave (>= 1); default n.
+    moment_point : tuple of two scalars, optional
+        (x_ref, y_ref) for the pitching moment.
+    max_lines : int, optional
+        Maximum number of C+ characteristics.
+
+    Returns
+    -------
+    SernFlow
+
+    Raises
+    ------
+    ValueError
+        For bad arguments (naming the argument, its value and what is allowed).
+    NozzleFlowError
+        The flow would compress to subsonic speed or expand to vacuum.
+    NozzleShockError
+        Characteristics of one family cross at x <= x_end (a shock forms; see the module
+        docstring).
+    """
+    if isinstance(ramp, tuple):
+        ramp = piecewise_linear_wall(*ramp)
+    if not callable(ramp):
+        raise ValueError(f"ramp must be a callable or (x_points, y_points), got {ramp!r}")
+    if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 2:
+        raise ValueError(f"n must be an integer >= 2, got {n!r}")
+    n = int(n)
+    if n_lip is None:
+        n_lip = n
+    if isinstance(n_lip, bool) or not isinstance(n_lip, int | np.integer) or n_lip < 1:
+        raise ValueError(f"n_lip must be an integer >= 1, got {n_lip!r}")
+    n_lip = int(n_lip)
+    _check("x_end", x_end, lambda v: v > 0.0, "> 0")
+    _check("gamma", gamma, lambda v: v > 1.0, "> 1")
+    _check("height", height, lambda v: v > 0.0, "> 0")
+    _check("mach_entry", mach_entry, lambda v: v > 1.0, "> 1 (supersonic combustor exit)")
+    _check("cowl_length", cowl_length, lambda v: v >= 0.0, ">= 0")
+    p_star = real((2.0 / (gamma + 1.0)) ** (gamma / (gamma - 1.0)))
+    _check("p_ext", p_ext, lambda v: 0.0 < v < p_star,
+           f"in (0, p*/p0 = {p_star:.6g}) (a supersonic free boundary)")
+    if len(moment_point) != 2:
+        raise ValueError(f"moment_point must be (x_ref, y_ref), got {moment_point!r}")
+    h = height
+    y0, dy0 = ramp(0.0 * real(x_end))
+    if abs(real(y0) - real(h)) > 1e-9 * real(h):
+        raise ValueError(f"ramp: y(0) must equal height = {real(h)!r}, got {y0!r}")
+    if not real(dy0) > 0.0:
+        raise ValueError(f"ramp: the slope y'(0+) must be > 0 (a corner at the ramp start), "
+                         f"got {dy0!r}")
+    theta_w0 = cs_arctan2(dy0, 1.0 + 0.0 * dy0)
+    nu_c = prandtl_meyer(mach_entry, gamma)
+    nmax = real(nu_max(real(gamma)))
+    nu_ext = prandtl_meyer(_mach_from_p(p_ext, gamma), gamma)
+    dtype = result_dtype(y0, dy0, x_end, gamma, h, mach_entry, nu_c, p_ext, cowl_length)
+    th = theta_w0 / (2.0 * n - 1.0) + (theta_w0 - theta_w0 / (2.0 * n - 1.0)) * (
+        np.arange(n) / (n - 1.0))
+    frac = np.arange(n_lip + 1) / n_lip  # the leading Mach wave of the lip, then n_lip rays
+
+    big = 2 * n + 2 * n_lip + 2
+    nb = n_lip
+    kw = nb + n
+    X, Y, T, V = (np.zeros((big, kw + 1), dtype=dtype) for _ in range(4))
+    M = np.ones((big, kw + 1), dtype=dtype)
+    done = np.zeros((big, kw + 1), dtype=bool)
+    Y[0, nb + 1:] = h
+    T[0, nb + 1:] = th
+    V[0, nb] = nu_c
+    V[0, nb + 1:] = nu_c + th
+    M[0, nb:] = prandtl_meyer_inverse(V[0, nb:], gamma)
+    done[0, nb:] = True
+    klow = [nb]
+    phase, q_lip, lip, rays = "cowl", 0, None, n_lip  # lip: (row, K- at the lip, nu of the rays)
+
+    def mu(m):
+        return np.arcsin(1.0 / m)
+
+    def check_nu(v, where):
+        if np.any(real(v) < 0.0) or np.any(real(v) >= nmax):
+            raise NozzleFlowError(f"{where}: the MOC net left the supersonic range (nu outside "
+                             f"[0, nu_max = {nmax:.6g})): compression to subsonic or expansion "
+                             "to vacuum")
+
+    j_wall = 0
+    j_end = None  # C+ of the first ramp point at or beyond x_end (then no more ramp points)
+    d = nb
+    while True:
+        d += 1
+        j_next = len(klow)
+        if j_next + 1 >= X.shape[0]:
+            if j_next > max_lines:
+                raise ValueError(f"max_lines = {max_lines} C+ characteristics exceeded")
+            X, Y, T, V, M = (np.concatenate([a, np.zeros_like(a)]) for a in (X, Y, T, V, M))
+            done = np.concatenate([done, np.zeros_like(done)])
+        new = 0
+        # Interior points (j, k), k = d - 2 j, of the started C+ whose two parents exist.
+        rows = np.arange(max(1, -((kw - d) // 2)), j_next)
+        ks = d - 2 * rows
+        sel = (ks < kw) & (ks > np.array(klow)[rows])
+        ji, ki = rows[sel], ks[sel]
+        ok = done[ji - 1, ki + 1] & done[ji, ki - 1]
+        ji, ki = ji[ok], ki[ok]
+        if ji.size:
+            a, b = (ji - 1, ki + 1), (ji, ki - 1)
+            km = T[a] + V[a]
+            kp = T[b] - V[b]
+            t3, v3 = 0.5 * (km + kp), 0.5 * (km - kp)
+            check_nu(v3, "interior")
+            m3 = prandtl_meyer_inverse(v3, gamma)
+            sa = np.tan(0.5 * (T[a] - mu(M[a]) + t3 - mu(m3)))
+            sb = np.tan(0.5 * (T[b] + mu(M[b]) + t3 + mu(m3)))
+            x3 = (Y[b] - Y[a] + sa * X[a] - sb * X[b]) / (sa - sb)
+            fold = (real(x3) <= real(X[b])) | (real(x3) <= real(X[a]))
+            # Downstream of the ramp end a folded point is dropped (with its dependents).
+            if np.any(fold & ((j_end is None) | (real(x3) <= real(x_end)))):
+                raise NozzleShockError(_FOLD)
+            keep = ~fold
+            ji, ki = ji[keep], ki[keep]
+            X[ji, ki], Y[ji, ki] = x3[keep], (Y[a] + sa * (x3 - X[a]))[keep]
+            T[ji, ki], V[ji, ki], M[ji, ki] = t3[keep], v3[keep], m3[keep]
+            done[ji, ki] = True
+            new += ji.size
+        # Ramp point of C+ jw (until the first one at or beyond x_end).
+        jw = (d - kw) // 2
+        if j_end is None and (d - kw) % 2 == 0 and 1 <= jw < j_next and done[jw, kw - 1]:
+            b = (jw, kw - 1)
+            x0 = cs_where(real(X[b]) > real(X[jw - 1, kw]), X[b], X[jw - 1, kw]) + 0.1 * real(h)
+            xw, yw, tw, vw = _wall_point(ramp, X[b], Y[b], T[b] + mu(M[b]), T[b] - V[b], gamma,
+                                         x0, nmax)
+            if not real(xw) > real(X[jw - 1, kw]):
+                raise NozzleShockError("ramp: " + _FOLD)
+            X[jw, kw], Y[jw, kw], T[jw, kw], V[jw, kw] = xw, yw, tw, vw
+            M[jw, kw] = prandtl_meyer_inverse(vw, gamma)
+            done[jw, kw] = True
+            new += 1
+            j_wall = jw
+            if real(xw) >= real(x_end):
+                j_end = jw
+        # Lower-boundary point of C+ j_next (band start decided when C+ j_next - 1 started).
+        j = j_next
+        k = klow[-1] - 1 if phase == "fan" else klow[-1]
+        if d != 2 * j + k or (phase != "fan" and not done[j - 1, k + 1]):
+            if new == 0 and j_end is not None:
+                break
+            continue
+        p = (j - 1, klow[j - 1])
+        stored = True
+        if phase in ("cowl", "free"):
+            a = (j - 1, k + 1)
+            km = T[a] + V[a]
+            if phase == "cowl":
+                t3, v3 = 0.0 * km, km
+            else:
+                t3, v3 = km - nu_ext, nu_ext + 0.0 * km
+            check_nu(v3, phase)
+            m3 = prandtl_meyer_inverse(v3, gamma)
+            sa = np.tan(0.5 * (T[a] - mu(M[a]) + t3 - mu(m3)))
+            if phase == "cowl":
+                x3 = X[a] - Y[a] / sa
+                y3 = 0.0 * x3
+            else:
+                sb = np.tan(0.5 * (T[p] + t3))
+                x3 = (Y[p] - Y[a] + sa * X[a] - sb * X[p]) / (sa - sb)
+                y3 = Y[a] + sa * (x3 - X[a])
+            fold = not real(x3) > real(X[p])
+            beyond = j_end is not None and real(x3) > real(x_end)
+            if fold and not beyond:
+                raise NozzleShockError(f"{phase}: " + _FOLD)
+            if phase == "cowl" and real(x3) >= real(cowl_length) and not (
+                    j_end is not None and real(cowl_length) > real(x_end)):
+                # Lip: K- interpolated along the cowl, then the lip wave.
+                s = (cowl_length - X[p]) / (x3 - X[p])
+                km_lip = T[p] + V[p] + s * (km - T[p] - V[p])
+                check_nu(km_lip, "lip")
+                if real(nu_ext) - real(km_lip) > _FAN_MIN:
+                    nus = km_lip + frac * (nu_ext - km_lip)
+                else:  # one wave (compression, or a vanishing expansion)
+                    nus = np.stack([nu_ext + 0.0 * km_lip])
+                lip = (j, km_lip, nus)
+                rays = len(nus)
+                phase, q_lip = "fan", 0
+            elif fold:
+                stored = False
+            else:
+                X[j, k], Y[j, k], T[j, k], V[j, k], M[j, k] = x3, y3, t3, v3, m3
+        if phase == "fan":
+            _, km_lip, nus = lip
+            X[j, k], Y[j, k] = cowl_length, 0.0
+            V[j, k] = nus[q_lip]
+            T[j, k] = km_lip - nus[q_lip]
+            M[j, k] = prandtl_meyer_inverse(V[j, k], gamma)
+            q_lip += 1
+            if q_lip == rays:
+                phase = "free"
+        if not stored:
+            if new == 0 and j_end is not None:
+                break
+            continue
+        done[j, k] = True
+        klow.append(k)
+        if j_end is not None and real(X[j, k]) >= real(x_end):
+            break  # the lower boundary has passed the ramp end
+    # Ramp points 0..j_wall (0: the corner downstream of the fan); cut at x_end.
+    xs, ys, ts, vs = (A[: j_wall + 1, kw] for A in (X, Y, T, V))
+    s = (x_end - xs[-2]) / (xs[-1] - xs[-2])
+    xs, ys, ts, vs = (np.concatenate([A[:-1], np.stack([A[-2] + s * (A[-1] - A[-2])])])
+                      for A in (xs, ys, ts, vs))
+    ms = prandtl_meyer_inverse(vs, gamma)
+    p_w = _state(ms, gamma)[0]
+    pa = 0.5 * (p_w[1:] + p_w[:-1])
+    dx, dy = np.diff(xs), np.diff(ys)
+    xm, ym = 0.5 * (xs[1:] + xs[:-1]), 0.5 * (ys[1:] + ys[:-1])
+    xr, yr = moment_point
+    axial = np.sum(pa * dy) / h
+    normal = np.sum(pa * dx) / h
+    # Exact for p linear along a straight segment: int p (x - xr) dx with p, x linear.
+    dpx = (p_w[1:] - p_w[:-1])
+    moment = np.sum((pa * (xm - xr) + dpx * dx / 12.0) * dx
+                    + (pa * (ym - yr) + dpx * dy / 12.0) * dy) / (h * h)
+
+    # Lower boundary: cowl rows, then the lip fan (the lip), then the free boundary.
+    rows_low = np.arange(len(klow))
+    kl = np.array(klow)
+    xl, yl, tl, vl = (A[rows_low, kl] for A in (X, Y, T, V))
+    if lip is None:
+        cowl_rows = rows_low
+        free_rows = rows_low[:0]
+    else:
+        j_lip = lip[0]
+        cowl_rows = rows_low[:j_lip]
+        free_rows = rows_low[j_lip + rays - 1:]
+    x_cowl = xl[cowl_rows]
+    p_cowl = _state(M[cowl_rows, kl[cowl_rows]], gamma)[0]
+    if lip is not None:
+        x_cowl = np.concatenate([x_cowl, np.stack([cowl_length + 0.0 * x_cowl[0]])])
+        m_lip = prandtl_meyer_inverse(lip[1], gamma)
+        p_cowl = np.concatenate([p_cowl, np.stack([_state(m_lip, gamma)[0]])])
+    p_free = _state(M[free_rows, kl[free_rows]], gamma)[0]
+
+    jj, kk = np.nonzero(done)
+    index = -np.ones(done.shape, dtype=int)
+    index[jj, kk] = np.arange(jj.size)
+    mesh_m = M[jj, kk]
+    tri = _triangles(index, kw, X, Y)
+    mesh = SernMesh(j=jj, k=kk, x=X[jj, kk], y=Y[jj, kk], theta=T[jj, kk], nu=V[jj, kk],
+                    mach=mesh_m, p_p0=_state(mesh_m, gamma)[0], triangles=tri)
+    m_e, f_e = throat_fluxes(gamma, mach_entry)
+    return SernFlow(
+        x_wall=xs, y_wall=ys, theta_wall=ts, mach_wall=ms, p_wall=p_w,
+        x_cowl=x_cowl, p_cowl=p_cowl,
+        x_free=xl[free_rows], y_free=yl[free_rows], theta_free=tl[free_rows], p_free=p_free,
+        p_lip=p_cowl[-1] if lip is not None else np.nan * p_cowl[-1],
+        axial_force=axial, normal_force=normal, pitching_moment=moment,
+        mass_entry=m_e, thrust_entry=f_e, mesh=mesh, n_lines=j_wall, gamma=gamma, height=h,
+        mach_entry=mach_entry, p_ext=p_ext, cowl_length=cowl_length, _ramp=ramp,
+    )
+
+
+def _triangles(index, kw, X, Y):
+    """Triangles of the band net: cell (j-1, k+1), (j-1, k+2), (j, k+1), (j, k) split along
+    (j-1, k+1)-(j, k+1), plus the cells at the lower boundary and at the ramp."""
+    n_rows = index.shape[0]
+    tris = []
+    for j in range(1, n_rows):
+        for k in range(kw + 1):
+            d = index[j, k]
+            if d < 0:
+                continue
+            a = index[j - 1, k + 1] if k < kw else -1
+            if a >= 0 and index[j, k + 1] >= 0:  # interior cell below C+ j - 1
+                c = index[j, k + 1]
+                if k + 2 <= kw and index[j - 1, k + 2] >= 0:
+                    tris.append((a, index[j - 1, k + 2], c))
+                tris.append((a, c, d))
+            if k == kw and index[j - 1, kw] >= 0 and index[j, kw - 1] >= 0:  # ramp cell
+                tris.append((index[j - 1, kw], index[j, kw - 1], d))
+            lowest = k == 0 or index[j, k - 1] < 0
+            if lowest and a >= 0 and index[j - 1, k] >= 0:  # lower-boundary cell
+                tris.append((index[j - 1, k], a, d))
+    tris = np.array(tris, dtype=int).reshape(-1, 3)
+    xr, yr = real(X[index >= 0]), real(Y[index >= 0])
+    ax, ay = xr[tris[:, 1]] - xr[tris[:, 0]], yr[tris[:, 1]] - yr[tris[:, 0]]
+    bx, by = xr[tris[:, 2]] - xr[tris[:, 0]], yr[tris[:, 2]] - yr[tris[:, 0]]
+    area = 0.5 * np.abs(ax * by - ay * bx)
+    scale = max(np.ptp(xr), np.ptp(yr)) ** 2
+    return tris[area > 1e-14 * scale]
