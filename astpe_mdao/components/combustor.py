@@ -9,6 +9,7 @@ from dataclasses import replace
 import numpy as np
 import openmdao.api as om
 
+from astpe_mdao.chemistry.mechanism import load_mechanism
 from astpe_mdao.vehicle.combustor import CombustorSpec, run_combustor
 
 #: Geometry and injection inputs: CombustorSpec field -> (units, desc). The spec gives the
@@ -84,8 +85,15 @@ class Combustor(om.ExplicitComponent):
         self.add_output("M_profile", np.zeros(n), units="unitless", desc="frozen Mach number")
         self.add_output("p_profile", np.zeros(n), units="Pa", desc="static pressure")
         self.add_output("T_profile", np.zeros(n), units="K", desc="static temperature")
+        self.add_output("u_profile", np.zeros(n), units="m/s", desc="velocity")
+        self.add_output("rho_profile", np.zeros(n), units="kg/m**3", desc="density")
+        self._species = load_mechanism(spec.mechanism).species_names
+        self.add_output("Y_profile", np.zeros((len(self._species), n)), units="unitless",
+                        desc="mass fractions, one row per species of the mechanism "
+                             f"({', '.join(self._species)})")
         # cs through the whole solve; ignition_x is discrete, the stations move with the length
-        of = [k for k in _SCALARS if k != "ignition_x"] + ["M_profile", "p_profile", "T_profile"]
+        of = [k for k in _SCALARS if k != "ignition_x"] + [
+            "M_profile", "p_profile", "T_profile", "u_profile", "rho_profile", "Y_profile"]
         self.declare_partials(of, "*", method="cs")
         lengths = [k for k in ("constant_length", "expanding_length") if k in self._spec_inputs]
         if lengths:
@@ -121,4 +129,7 @@ class Combustor(om.ExplicitComponent):
         outputs["M_profile"] = r.mach
         outputs["p_profile"] = r.p
         outputs["T_profile"] = r.T
+        outputs["u_profile"] = r.u
+        outputs["rho_profile"] = r.rho
+        outputs["Y_profile"] = r.Y
         self._last = r

@@ -46,7 +46,8 @@ def test_complex_step_partials_match_central_differences():
             continue
         # in the natural scale: relative change of the output per relative change of the input
         # (mdot_exit does not depend on the area ratio: its partial is ~1e-10 and FD noise)
-        sc = np.abs(prob.get_val(wrt)) / np.maximum(np.abs(prob.get_val(of)), 1e-300)[:, None]
+        # (arrays: relative to their largest entry; absent species have Y = 0)
+        sc = np.abs(prob.get_val(wrt)) / np.max(np.abs(prob.get_val(of)))
         worst = max(worst, np.max(np.abs(d["J_fwd"] - d["J_fd"]) * sc))
         largest = max(largest, np.max(np.abs(d["J_fwd"]) * sc))
     assert largest > 1.0  # the check has something to compare
