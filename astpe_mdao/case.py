@@ -427,7 +427,31 @@ INPUTS["combustor"] = {
     "area_ratio": ("vehicle.combustor.area_ratio", _CB["area_ratio"]),
     "mixing_length": ("vehicle.combustor.mixing_length", _CB["mixing_length"]),
     "mixing_efficiency": ("vehicle.combustor.mixing_efficiency", _CB["mixing_efficiency"]),
+    # the geometry and injection inputs of the combustor component (not with every spec: see
+    # unavailable_inputs)
+    "width": ("vehicle.combustor.width", _CB["width"]),
+    "entry_height": ("vehicle.combustor.entry_height", _CB["entry_height"]),
+    "constant_length": ("vehicle.combustor.constant_length", _CB["constant_length"]),
+    "expanding_length": ("vehicle.combustor.expanding_length", _CB["expanding_length"]),
+    "injector_x": ("vehicle.combustor.injector_x", _CB["injector_x"]),
+    "fuel_T": ("vehicle.combustor.fuel_temperature", _CB["fuel_temperature"]),
+    "fuel_speed": ("vehicle.combustor.fuel_speed", _CB["fuel_speed"]),
+    "injection_angle": ("vehicle.combustor.injection_angle", _CB["injection_angle"]),
 }
+
+
+def unavailable_inputs(data):
+    """Study inputs that this case's model does not have: {name: reason}. A combustor with an
+    area profile has no constant/expanding length inputs; one with fuel ports no injector_x."""
+    out = {}
+    if data["case"]["study"] == "combustor":
+        c = data["vehicle"]["combustor"]
+        if c.get("area_x") is not None:
+            for k in ("constant_length", "expanding_length"):
+                out[k] = "the combustor has an area profile (area_x), not two lengths"
+        if c.get("port_x") is not None:
+            out["injector_x"] = "the combustor has fuel ports (port_x), not one injector"
+    return out
 
 #: Outputs a study may use as objective or constraint: name -> SI units (and docs).
 OUTPUTS = {
@@ -730,11 +754,15 @@ def _driver_tables(ld, raw, data):
     out = {"factors": {}, "design_vars": [], "constraints": []}
     dtype = data["driver"]["type"]
 
+    missing = unavailable_inputs(data)
+
     def var_name(key, name, table, what):
         if not isinstance(name, str) or name not in table:
             hint = difflib.get_close_matches(name, table, n=1) if isinstance(name, str) else []
             extra = f"; did you mean '{hint[0]}'?" if hint else ""
             raise ld.err(key, name, f"must be {what}: {', '.join(table)}{extra}")
+        if table is inputs and name in missing:
+            raise ld.err(key, name, f"is not an input of this case's model: {missing[name]}")
         return name
 
     factors = raw.get("factors", {})

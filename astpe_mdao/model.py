@@ -120,15 +120,13 @@ class CombustorStudy(om.Group):
         spec = combustor_spec(case.data["vehicle"])
         design = om.IndepVarComp()
         units = {"p_in": "Pa", "T_in": "K", "mixing_length": "m"}
+        units.update({k: u for k, (u, _) in _SPEC_INPUTS.items()})
+        comb = Combustor(spec=spec, n_out=c.n_out, rtol=c.rtol)
         for name, (key, field) in INPUTS["combustor"].items():
+            if name in _SPEC_INPUTS and not comb.has_spec_input(name):
+                continue  # e.g. the lengths of a combustor with an area profile
             value = getattr(c, key.rsplit(".", 1)[1])
             design.add_output(name, value, units=units.get(name, "unitless"), desc=field.doc)
-        # the geometry and injection inputs, at the case's values (the spec's)
-        comb = Combustor(spec=spec, n_out=c.n_out, rtol=c.rtol)
-        for name, (u, desc) in _SPEC_INPUTS.items():
-            if name in INPUTS["combustor"] or not comb.has_spec_input(name):
-                continue
-            design.add_output(name, getattr(spec, name), units=u, desc=desc)
         self.add_subsystem("design", design, promotes=["*"])
         self.add_subsystem("combustor", comb, promotes=["*"])
 

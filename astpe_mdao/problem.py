@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import openmdao.api as om
 
-from astpe_mdao.case import INPUTS
+from astpe_mdao.case import INPUTS, unavailable_inputs
 from astpe_mdao.model import build_model
 
 
@@ -35,9 +35,12 @@ class DOEDriver(om.DOEDriver):
 
 
 def _input_values(case):
-    """Initial values of the study inputs, SI, from the case."""
+    """Initial values of the study inputs, SI, from the case (those its model has)."""
+    missing = unavailable_inputs(case.data)
     out = {}
     for name, (key, _) in INPUTS[case.study].items():
+        if name in missing:
+            continue
         node = case.data
         for part in key.split("."):
             node = node[part]

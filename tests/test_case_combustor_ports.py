@@ -188,3 +188,36 @@ def test_multiport_case_runs_and_burns(tmp_path):
     assert v["values"]["M_min"]["value"] > 1.05
     assert v["values"]["T_exit"]["value"] > 2000.0
     assert 0.5 < v["values"]["combustion_efficiency"]["value"] <= 0.9 + 1e-6
+
+
+def test_geometry_and_injection_inputs_are_doe_factors(tmp_path):
+    """The injector station (a combustor component input) can be swept; each level is a solve
+    whose exit state differs."""
+    from astpe_mdao.cli import main
+
+    p = tmp_path / "h2_doe.toml"
+    p.write_text(H2 + DUCT + "injector_x = 0.02\nn_out = 11\narea_ratio = 1.5\n"
+                 "[driver]\ntype = \"doe\"\n[driver.factors]\ninjector_x = [0.02, 0.04]\n")
+    out = tmp_path / "doe"
+    assert main(["run", str(p), "--out", str(out)]) == 0
+    import openmdao.api as om
+
+    from astpe_mdao.post.report import driver_cases
+
+    cases, ok = driver_cases(om.CaseReader(str(out / "cases.sql")))
+    assert ok.all() and len(cases) == 2
+    T = {round(float(c.get_val("injector_x")[0]), 6): float(c.get_val("T_exit")[0])
+         for c in cases}
+    assert sorted(T) == [0.02, 0.04]
+    assert abs(T[0.02] - T[0.04]) > 1.0
+
+
+@pytest.mark.parametrize("name,extra,why", [
+    ("injector_x", "port_x = [0.05, 0.1]\n", "fuel ports"),
+    ("constant_length", "area_x = [0.0, 0.2, 0.5]\narea_ratios = [1.0, 1.0, 1.5]\n",
+     "area profile"),
+])
+def test_a_factor_the_model_lacks_is_refused(name, extra, why):
+    base = H2 + ("" if "area_x" in extra else DUCT) + extra
+    e = _err(base + f"[driver]\ntype = \"doe\"\n[driver.factors]\n{name} = [0.02, 0.04]\n")
+    assert e.key == f"driver.factors.{name}" and why in str(e)
