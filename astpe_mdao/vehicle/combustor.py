@@ -356,33 +356,18 @@ def rhs(x, y, gas, duct, additions=(), walls=Walls(), q_extra=None, source=None)
     return np.concatenate([[drho, du, dT], dY])
 
 
-def _real_parameters(duct, additions, walls):
-    """The real parts of the duct, additions and walls (the originals when already real).
-
-    In a complex-step run the parameters (area ratio, fuel flow, ...) carry imaginary parts. The
-    Jacobian is the integrator's iteration matrix and is evaluated at the real point; its own
-    complex step (in :func:`combustor_jacobian`) must not see those imaginary parts, which are of
-    the same size as its 1e-30 perturbation and would corrupt it (measured: 4e-4 relative error in
-    J, and a 45x longer step sequence).
-    """
+def _has_complex_parameters(duct, additions, walls):
+    """Whether the duct, an addition or the walls carry a complex-step perturbation (then the
+    run is complex, and :func:`combustor_jacobian` takes its flow part by central differences
+    instead of a complex step, which would mix with the outer perturbation: measured 4e-4
+    relative error in J and a 45x longer step sequence)."""
     def cplx(v):
         return np.iscomplexobj(v)
 
-    if not (cplx(duct.x) or cplx(duct.height) or cplx(duct.width) or cplx(walls.cf)
+    return (cplx(duct.x) or cplx(duct.height) or cplx(duct.width) or cplx(walls.cf)
             or cplx(walls.T_wall)
             or any(cplx(getattr(a, f)) for a in additions
-                   for f in ("x0", "length", "mdot", "Y", "T", "u_axial"))):
-        return duct, additions, walls
-    duct = replace(duct, x=np.real(duct.x), height=np.real(duct.height),
-                   width=float(np.real(duct.width)))
-    walls = replace(walls, cf=float(np.real(walls.cf)),
-                    T_wall=None if walls.T_wall is None else float(np.real(walls.T_wall)))
-    additions = tuple(
-        replace(a, x0=float(np.real(a.x0)), length=float(np.real(a.length)),
-                mdot=float(np.real(a.mdot)), Y=np.real(a.Y), T=float(np.real(a.T)),
-                u_axial=float(np.real(a.u_axial)))
-        for a in additions)
-    return duct, additions, walls
+                   for f in ("x0", "length", "mdot", "Y", "T", "u_axial")))
 
 
 def combustor_jacobian(x, y, gas, duct, additions=(), walls=Walls()):
@@ -407,7 +392,7 @@ def combustor_jacobian(x, y, gas, duct, additions=(), walls=Walls()):
     y = np.asarray(y)
     n = len(y)
     K = n - 3
-    cplx = np.iscomplexobj(y) or _real_parameters(duct, additions, walls)[0] is not duct
+    cplx = np.iscomplexobj(y) or _has_complex_parameters(duct, additions, walls)
     S = gas.production(y[2], y[0], y[3:])
     if cplx:
         y = y.astype(complex)
@@ -748,7 +733,7 @@ def solve_combustor(
     xe_r = real(x_eval)
     out_idx, out_y, nfev, njev, nst = [], [], 0, 0, 0
     cplx = (np.iscomplexobj(y0) or np.iscomplexobj(x_end)
-            or _real_parameters(duct, additions, walls)[0] is not duct)
+            or _has_complex_parameters(duct, additions, walls))
     y = y0.astype(complex) if cplx else y0
     for a, b, seg_duct, seg_adds in _segments(duct, additions, x_end):
         # x = a + (b - a) sigma, sigma in [0, 1] real: the segment ends may be complex (a mixing

@@ -30,6 +30,7 @@ from numba import njit
 
 from astpe_mdao.chemistry.compiled import rates, thermo
 from astpe_mdao.chemistry.mechanism import GAS_CONSTANT as R_U
+from astpe_mdao.vehicle.mixing import ROGERS
 
 _FD_STEP = np.finfo(float).eps ** (1.0 / 3.0)
 
@@ -256,8 +257,9 @@ def frozen_mach(y, low, high, t_mid, Wk):
 # addp (n_add, 6): [x0, length, mdot, u_axial, h0_injectant, c]; addc (n_add,): piece code
 # (:class:`astpe_mdao.vehicle.mixing.Profile` codes) with c its constant.
 
-# Rogers constants (AIAA 2010-1122 eq. 14, Henry and Anderson), as astpe_mdao.vehicle.mixing.
-_RA, _RB, _RC, _RD, _RF = 1.1703, 0.62925, 0.42632, 1.4615, 0.32655
+# Rogers constants (AIAA 2010-1122 eq. 14, Henry and Anderson), from astpe_mdao.vehicle.mixing
+# (numba freezes module globals as compile-time constants).
+_RA, _RB, _RC, _RD, _RF = (ROGERS[k] for k in "abcdf")
 
 
 @njit(cache=True, error_model="numpy")

@@ -127,6 +127,19 @@ def _wall_point(wall, xb, yb, apb, kplus, gamma, x0, nmax):
         "wall: the wall unit process did not converge (C+ does not meet the wall)")
 
 
+def check_wall_start(wall, h, x_end, what, h_name, corner):
+    """``(y, dy/dx)`` of ``wall`` at x = 0, checked: y(0) = h and a convex corner (slope > 0).
+
+    ``what`` and ``h_name`` name the wall and the height argument in the ValueError, ``corner``
+    what the positive slope makes of the wall's start."""
+    y0, dy0 = wall(0.0 * real(x_end))
+    if abs(real(y0) - real(h)) > 1e-9 * real(h):
+        raise ValueError(f"{what}: y(0) must equal {h_name} = {real(h)!r}, got {y0!r}")
+    if not real(dy0) > 0.0:
+        raise ValueError(f"{what}: the slope y'(0+) must be > 0 ({corner}), got {dy0!r}")
+    return y0, dy0
+
+
 def wall_nozzle_flow(wall, x_end, gamma=1.4, n=30, throat_height=1.0, mach_throat=1.0,
                      first_angle=None, max_lines=100000):
     """Method-of-characteristics flow in a planar nozzle with the given wall contour.
@@ -177,11 +190,7 @@ def wall_nozzle_flow(wall, x_end, gamma=1.4, n=30, throat_height=1.0, mach_throa
     if not real(mach_throat) >= 1.0:
         raise ValueError(f"mach_throat must be >= 1, got {mach_throat!r}")
     h = throat_height
-    y0, dy0 = wall(0.0 * real(x_end))
-    if abs(real(y0) - real(h)) > 1e-9 * real(h):
-        raise ValueError(f"wall: y(0) must equal throat_height = {real(h)!r}, got {y0!r}")
-    if not real(dy0) > 0.0:
-        raise ValueError(f"wall: the slope y'(0+) must be > 0 (sharp throat), got {dy0!r}")
+    y0, dy0 = check_wall_start(wall, h, x_end, "wall", "throat_height", "sharp throat")
     n = int(n)
     theta_w0 = cs_arctan2(dy0, 1.0 + 0.0 * dy0)
     nu_t = prandtl_meyer(mach_throat, gamma)

@@ -78,7 +78,7 @@ import numpy as np
 from astpe_mdao.csmath import cs_arctan2, cs_where, real, result_dtype
 from astpe_mdao.errors import NozzleFlowError, NozzleShockError
 from astpe_mdao.gasdynamics.expansion import nu_max, prandtl_meyer, prandtl_meyer_inverse
-from astpe_mdao.vehicle.nozzle.analysis import _wall_point, piecewise_linear_wall
+from astpe_mdao.vehicle.nozzle.analysis import _wall_point, check_wall_start, piecewise_linear_wall
 from astpe_mdao.vehicle.nozzle.moc import _state, throat_fluxes
 
 __all__ = ["SernFlow", "SernMesh", "sern_flow", "straight_ramp"]
@@ -332,12 +332,7 @@ def sern_flow(ramp, x_end, mach_entry, p_ext, cowl_length, gamma=1.4, n=30, heig
     if len(moment_point) != 2:
         raise ValueError(f"moment_point must be (x_ref, y_ref), got {moment_point!r}")
     h = height
-    y0, dy0 = ramp(0.0 * real(x_end))
-    if abs(real(y0) - real(h)) > 1e-9 * real(h):
-        raise ValueError(f"ramp: y(0) must equal height = {real(h)!r}, got {y0!r}")
-    if not real(dy0) > 0.0:
-        raise ValueError(f"ramp: the slope y'(0+) must be > 0 (a corner at the ramp start), "
-                         f"got {dy0!r}")
+    y0, dy0 = check_wall_start(ramp, h, x_end, "ramp", "height", "a corner at the ramp start")
     theta_w0 = cs_arctan2(dy0, 1.0 + 0.0 * dy0)
     nu_c = prandtl_meyer(mach_entry, gamma)
     nmax = real(nu_max(real(gamma)))
