@@ -84,12 +84,10 @@ def _write_outputs(case, status, values, extra, db, folder):
 
 def _print_values(case, status, code, values, message=None):
     """Print the status line (stderr on failure), an optional message and the study outputs."""
-    from astpe_mdao.case import OUTPUTS
-
     print(f"{case.name}: {status}", file=sys.stdout if code == EXIT_OK else sys.stderr)
     if message:
         print(f"  {message}")
-    for name in OUTPUTS[case.study]:
+    for name in case.definition.outputs:
         if name in values:
             v = values[name]
             print(f"  {name:<22} {_fmt(v['value']):>14}  {v['units'] or ''}")
@@ -120,10 +118,7 @@ def cmd_run(args):
             if case.driver.type == "none":
                 prob.run_model()
                 prob.record("final")
-                if case.study == "sem":
-                    extra = _sem_analyses(prob, case)
-                if case.study == "tps":
-                    extra = _tps_analyses(prob, case)
+                extra = case.definition.post_run(prob, case)
             else:
                 result = prob.run_driver()
                 if case.driver.type == "doe":
@@ -154,64 +149,6 @@ def cmd_run(args):
         f"wrote {out}/summary.json, cases.sql, n2.html" + (", plots/" if case.output.plots else "")
     )
     return code
-
-
-def _sem_analyses(prob, case):
-    """Study sem: the control-effectiveness sweep (Figure 13) and the trim check."""
-    import numpy as np
-
-    from astpe_mdao.problem import control_sweep, trim_check
-
-    an = case.analysis
-    out = {}
-    if an.control_sweep:
-        out["control_effectiveness"] = control_sweep(prob, an.control_sweep)
-    if an.trim:
-        out["trim"] = trim_check(prob, an.mass, an.load_factor)
-        t = out["trim"]
-        print(f"trim: {t['status']}" + (f" at alpha = {np.degrees(t['alpha']):.3f} deg, delta = "
-                                         f"{np.degrees(t['delta']):.3f} deg"
-                                         if t["status"] == "trimmed" else ""))
-    return out
-
-
-def _tps_analyses(prob, case):
-    """Study tps: the minimum-mass optimisation from a uniform initial design (Figures 19-20)."""
-    import numpy as np
-
-    from astpe_mdao.errors import AstpeAnalysisError
-    from astpe_mdao.thermal.sizing import minimum_mass
-
-    c = case.vehicle.tps
-    pr = prob.model.problem_
-    t_init = c.initial_thickness
-    if t_init is None:
-        t_init = float(np.max(np.real(prob.get_val("tps_thickness"))))
-    try:
-        m0 = float(np.sum(np.real(pr.patch_masses(np.full(pr.n_points, t_init)))))
-        r = minimum_mass(pr, t_init, n_shape=c.n_shape, t_min=c.min_thickness)
-    except AstpeAnalysisError as exc:
-        return {"tps_optimisation": {"status": f"{type(exc).__name__}: {exc.reason}"}}
-    m1 = float(np.real(r.mass_tps))
-    ins0 = sum(p.area for p in pr.patches) * float(np.real(pr.rho_sized)) * t_init
-    ins1 = float(np.sum([p.area * np.mean(np.real(r.thickness)[pr.point_patch == i])
-                         for i, p in enumerate(pr.patches)]) * np.real(pr.rho_sized))
-    out = {"status": "ok", "initial_thickness": t_init, "initial_mass": m0, "mass": m1,
-           "reduction_percent": 100.0 * (1.0 - m1 / m0), "iterations": r.iterations,
-           "sized_layer_mass_initial": ins0, "sized_layer_mass": ins1,
-           "sized_layer_reduction_percent": 100.0 * (1.0 - ins1 / ins0),
-           "patch_thickness": [float(v) for v in np.real(r.patch_thickness)],
-           "point_thickness": [float(v) for v in np.real(r.thickness)],
-           "coefficients": np.real(r.coefficients).tolist(),
-           "T_bond_max": [float(v) for v in np.real(r.T_bond_max)],
-           "T_surf_max": [float(v) for v in np.real(r.T_surf_max)],
-           "bondline_limit": float(pr.bondline_limit), "surface_limit": float(pr.surface_limit),
-           "history": r.history}
-    print(f"TPS minimum mass: {m1:.3f} kg against {m0:.3f} kg for the uniform initial design "
-          f"(-{out['reduction_percent']:.1f} %; the sized layer {ins1:.3f} kg against "
-          f"{ins0:.3f} kg, -{out['sized_layer_reduction_percent']:.1f} %), {r.iterations} "
-          f"SLSQP iterations; every bondline <= {pr.bondline_limit:.1f} K")
-    return {"tps_optimisation": out}
 
 
 def _mpi_comm():
@@ -348,11 +285,13 @@ def cmd_sensitivities(args):
     import openmdao.api as om
 
     from astpe_mdao.post.sensitivities import sensitivities, write
+    from astpe_mdao.studies import all_studies
 
     case = _load(args.case)
-    if case.study != "sem":
+    if not case.definition.sensitivities:
+        have = " or ".join(f"'{s.name}'" for s in all_studies() if s.sensitivities)
         print(f"error: {args.case}: study '{case.study}' has no sensitivities (only study "
-              "'sem')", file=sys.stderr)
+              f"{have})", file=sys.stderr)
         return EXIT_CASE
     out = Path(args.out) if args.out else Path("out") / f"{case.name}_sensitivities"
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -20,7 +20,8 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 from astpe_mdao.atmosphere import atmosphere
-from astpe_mdao.case import load_case, sem_params
+from astpe_mdao.case import load_case
+from astpe_mdao.studies.sem_aero import sem_params
 from astpe_mdao.vehicle.aero import build_panels, external_aero
 from astpe_mdao.vehicle.geometry import body_properties, build_geometry
 from astpe_mdao.vehicle.shock_expansion import blend_weight, march

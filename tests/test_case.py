@@ -346,7 +346,7 @@ SEM_BASE = (ROOT / "cases" / "sem_baseline.toml").read_text()
 
 
 def test_sem_scramjet_pilot_and_errors():
-    from astpe_mdao.case import scramjet_spec
+    from astpe_mdao.studies.sem import scramjet_spec
 
     text = SEM_BASE.replace('fuel_speed = "300 m/s"',
                             'fuel_speed = "300 m/s"\npilot_species = "H2"\npilot_fraction = 0.05')

@@ -9,7 +9,8 @@ from pathlib import Path
 
 import pytest
 
-from astpe_mdao.case import CaseError, combustor_spec, load_case, loads_case
+from astpe_mdao.case import CaseError, load_case, loads_case
+from astpe_mdao.studies.combustor import combustor_spec
 from astpe_mdao.vehicle.combustor import FuelPort, Pilot
 
 ROOT = Path(__file__).resolve().parents[1]

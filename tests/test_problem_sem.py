@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from astpe_mdao.case import load_case, loads_case
-from astpe_mdao.problem import build_problem, control_sweep, trim_check
+from astpe_mdao.problem import build_problem
+from astpe_mdao.studies.sem import control_sweep, trim_check
 
 ROOT = Path(__file__).resolve().parents[1]
 TEXT = (ROOT / "cases" / "sem_baseline.toml").read_text()

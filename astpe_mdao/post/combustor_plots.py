@@ -7,17 +7,16 @@ from astpe_mdao.post.plots import _plt
 
 def combustor_profiles(case, values, path):
     """Re-solve the combustor at the run's final inputs and plot its profiles."""
-    from astpe_mdao.case import INPUTS, combustor_spec
     from astpe_mdao.chemistry.mechanism import load_mechanism
     from astpe_mdao.vehicle.combustor import run_combustor
 
     c = case.vehicle.combustor
     v = {}
-    for name, (key, _) in INPUTS["combustor"].items():
+    for name, (key, _) in case.definition.inputs.items():
         v[name] = getattr(c, key.rsplit(".", 1)[1])
         if name in values:
             v[name] = float(np.ravel(values[name]["value"])[0])
-    spec = combustor_spec(case.data["vehicle"])
+    spec = case.definition.combustor_spec(case.data["vehicle"])
     from dataclasses import replace
 
     from astpe_mdao.components.combustor import _SPEC_INPUTS

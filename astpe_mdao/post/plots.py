@@ -161,74 +161,13 @@ def inlet_off_design(case, values, path):
 
 
 def write_plots(case, db_path, plots_dir, values, extra=None):
-    """Write the study's plots and, when the run had a driver, its history plots (``extra``:
-    the summary's study analyses, e.g. study sem's control-effectiveness sweep)."""
+    """Write the study's plots (``case.definition.plots``) and, when the run had a driver, its
+    history plots (``extra``: the summary's study analyses, e.g. study sem's
+    control-effectiveness sweep)."""
     from astpe_mdao.post.report import history_plots
 
     plots_dir = Path(plots_dir)
-    written = []
-    if case.study == "inlet":  # drawn from the case, so also when the flight point failed
-        p = plots_dir / "inlet_flowpath.png"
-        inlet_flowpath(case, values, p)
-        written.append(p)
-        p = plots_dir / "inlet_off_design.png"
-        inlet_off_design(case, values, p)
-        written.append(p)
-    if case.study == "sem_aero":
-        from astpe_mdao.post.sem_plots import sem_planform, surface_pressure
-
-        p = plots_dir / "sem_planform.png"
-        sem_planform(case, values, p)
-        written.append(p)
-        p = plots_dir / "surface_pressure.png"
-        try:
-            surface_pressure(case, values, p)
-            written.append(p)
-        except AstpeAnalysisError:
-            pass  # the flight point itself failed; its reason is in the summary
-    if case.study == "sem" and values:
-        from astpe_mdao.post import sem_power_plots as sp
-        from astpe_mdao.post.nozzle_plots import nozzle_pressure_contours
-        from astpe_mdao.post.sem_plots import surface_pressure
-
-        for name, fun in (
-            ("fig08_surface_pressure.png", lambda p: surface_pressure(case, values, p)),
-            ("fig10_combustor.png", lambda p: sp.combustor_profiles(case, values, p)),
-            ("fig12_nozzle_pressure.png",
-             lambda p: nozzle_pressure_contours(sp.nozzle_flow(case, values).flow, p,
-                                                length_label="m")),
-        ):
-            try:
-                written.append(fun(plots_dir / name) or plots_dir / name)
-            except AstpeAnalysisError:
-                pass
-        sweep = (extra or {}).get("control_effectiveness")
-        if sweep:
-            p = plots_dir / "fig13_control_effectiveness.png"
-            written.append(sp.control_effectiveness(case, sweep, p))
-    if case.study == "beam" and values:
-        from astpe_mdao.post import beam_plots as bp
-
-        for name, fun in (("fig21_thickness_EI_GJ.png", bp.distributions),
-                          ("fig22_frequencies.png", bp.frequencies),
-                          ("fig23_mode_shapes.png", bp.mode_shapes)):
-            written.append(fun(case, values, plots_dir / name))
-    if case.study == "tps" and values:
-        from astpe_mdao.post import tps_plots as tp
-
-        opt = (extra or {}).get("tps_optimisation")
-        written.append(tp.thickness(case, values, opt, plots_dir / "fig19_tps_thickness.png"))
-        if opt and opt.get("status") == "ok":
-            written.append(tp.history(case, opt, plots_dir / "fig20_tps_history.png"))
-    if case.study == "combustor":
-        from astpe_mdao.post.combustor_plots import combustor_profiles
-
-        p = plots_dir / "combustor_profiles.png"
-        try:
-            combustor_profiles(case, values, p)
-            written.append(p)
-        except AstpeAnalysisError:
-            pass  # thermal choking: the reason is in the summary
+    written = list(case.definition.plots(case, values, extra, plots_dir))
     if case.driver.type != "none" and Path(db_path).exists():
         import openmdao.api as om
 

@@ -13,9 +13,7 @@ from astpe_mdao.post.plots import _plt
 
 def sem_design(case, values):
     """(SEMParams, flight dict) of the run's final design."""
-    from astpe_mdao.case import sem_params
-
-    p = sem_params(case.data["vehicle"])
+    p = case.definition.sem_params(case.data["vehicle"])
     kw = {}
     for name in p.names():
         if name in values:

@@ -214,8 +214,8 @@ def sensitivities(case, of=OF, wrt=WRT, rel_steps=REL_STEPS, hybrid=True):
     """
     from astpe_mdao.problem import build_problem
 
-    if case.study != "sem":
-        raise ValueError(f"sensitivities: study 'sem' only, not {case.study!r}")
+    if not case.definition.sensitivities:
+        raise ValueError(f"sensitivities: study {case.study!r} has none")
     timing = {}
     prob = build_problem(case)
     t = time.perf_counter()

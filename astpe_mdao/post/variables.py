@@ -1,28 +1,22 @@
-"""The table of promoted variables in ``docs/variables.md``, generated from the study models.
+"""The table of promoted variables in ``docs/variables.md``, generated from the study models
+(each registered study's ``example_case``).
 
 ``python -m astpe_mdao.post.variables`` prints it; a test keeps the document in step.
 """
 
 from pathlib import Path
 
-CASES = {
-    "inlet": "inlet_mach7.toml",
-    "sem_aero": "sem_aero.toml",
-    "combustor": "combustor_jeta.toml",
-    "sem": "sem_baseline.toml",
-    "beam": "beam_sem.toml",
-    "tps": "tps_demo.toml",
-}
-
 
 def variables_markdown(root=None):
     """Markdown table of every promoted output of each study model: name, units, size, meaning."""
     from astpe_mdao.case import load_case
     from astpe_mdao.problem import build_problem
+    from astpe_mdao.studies import all_studies
 
     root = Path(root) if root else Path(__file__).resolve().parents[2]
     parts = []
-    for study, fname in CASES.items():
+    for s in all_studies():
+        study, fname = s.name, s.example_case
         prob = build_problem(load_case(root / "cases" / fname), name=f"variables_{study}")
         prob.final_setup()
         rows, seen = [], set()

@@ -121,9 +121,9 @@ def test_thermal_choking_is_a_named_analysis_error(prob):
 def test_generalised_forces_with_modes():
     """n_modes > 0: Q_eta of the whole vehicle is the aero part plus the mode shapes times the
     engine's nodal loads (line loads times tributary lengths)."""
-    from astpe_mdao.case import scramjet_spec, sem_params
     from astpe_mdao.components.atmosphere import Atmosphere
     from astpe_mdao.components.ucda import UCDA
+    from astpe_mdao.studies.sem import scramjet_spec, sem_params
     from astpe_mdao.vehicle.geometry import BOUNDS, SEMParams
 
     case = load_case("cases/sem_baseline.toml")

@@ -4,9 +4,10 @@ wall integration, the plume-pressure iteration, the isolator check and complex-s
 import numpy as np
 import pytest
 
-from astpe_mdao.case import load_case, sem_params
+from astpe_mdao.case import load_case
 from astpe_mdao.errors import InletUnstartError
 from astpe_mdao.gasdynamics import oblique_shock
+from astpe_mdao.studies.sem_aero import sem_params
 from astpe_mdao.vehicle import flowpath as fp
 from astpe_mdao.vehicle.geometry import build_geometry
 from astpe_mdao.vehicle.inlet import R_AIR, InletGeometry, inlet_flow
