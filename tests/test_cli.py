@@ -309,6 +309,18 @@ def test_optimize_inlet_demonstration(umdopt_reference):
     assert s["optimization"]["local_searches"] == 4
 
 
+def test_report_generation_table_in_the_objectives_sign(umdopt_reference, capsys):
+    """The generation table of ``astpe report`` gives the maximised p0 recovery as it is (0.715),
+    not with the minimiser's sign (-0.715)."""
+    out, s = umdopt_reference
+    assert main(["report", str(out / "cases.sql"), "--plots", str(out / "report")]) == 0
+    text = capsys.readouterr().out
+    rows = text.split("DE + SQP generations", 1)[1].split("variables:", 1)[0].splitlines()[2:]
+    last = [r for r in rows if r.strip() and r.strip() != "..."][-1].split()
+    assert float(last[1]) == pytest.approx(s["values"]["p0_recovery"]["value"], rel=1e-6)
+    assert "objective p0_recovery" in text
+
+
 def test_optimize_killed_and_resumed(tmp_path, umdopt_reference):
     """``astpe optimize`` killed with SIGKILL in mid-run resumes with ``--resume`` and ends at
     the uninterrupted run's optimum, without analysing any point again."""

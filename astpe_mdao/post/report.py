@@ -132,6 +132,18 @@ def history_plots(reader, plots_dir):
     return written
 
 
+def _objective_unscaling(reader):
+    """The objective's name and the map from the driver's (scaled, minimised) objective value
+    back to the objective's own value: the DE + SQP tables hold ``(f + adder) * scaler``, so a
+    maximised objective (``scaler = -1``) would read with the wrong sign."""
+    for meta in reader.problem_metadata.get("responses", {}).values():
+        if meta.get("type") == "obj":
+            s = float(np.ravel(meta.get("scaler") or 1.0)[0])
+            a = float(np.ravel(meta.get("adder") or 0.0)[0])
+            return meta.get("name"), lambda f, s=s, a=a: f / s - a
+    return "?", lambda f: f
+
+
 def report(db, plots_dir=None):
     """Text report of a recorder database; writes history plots when there are driver cases.
 
@@ -185,7 +197,9 @@ def report(db, plots_dir=None):
         final = cases[-1] if cases else None
     gens = runfile.generation_table(db)
     if gens:
-        lines.append(f"\nDE + SQP generations ({len(gens)}; table {runfile.GENERATIONS_TABLE}):")
+        name, unscale = _objective_unscaling(reader)
+        lines.append(f"\nDE + SQP generations ({len(gens)}; table {runfile.GENERATIONS_TABLE}; "
+                     f"best and mean of the objective {name} in its own units and sign):")
         lines.append(f"  {'gen':>4} {'best':>14} {'violation':>10} {'mean':>12} {'CV':>10} "
                      f"{'feasible':>8} {'analyses':>8} {'failed':>6}")
         shown = gens if len(gens) <= 12 else [*gens[:5], None, *gens[-5:]]
@@ -194,8 +208,9 @@ def report(db, plots_dir=None):
                 lines.append("  ...")
                 continue
             lines.append(
-                f"  {g['generation']:>4d} {g['best']:>14.8g} {g['best_violation']:>10.3g} "
-                f"{g['mean']:>12.5g} {g['cv']:>10.4g} {g['feasible_fraction']:>8.0%} "
+                f"  {g['generation']:>4d} {unscale(g['best']):>14.8g} "
+                f"{g['best_violation']:>10.3g} {unscale(g['mean']):>12.5g} {g['cv']:>10.4g} "
+                f"{g['feasible_fraction']:>8.0%} "
                 f"{g['n_evaluations']:>8d} {g['n_failures']:>6d}"
             )
     units = variable_table(final) if final is not None else {}
