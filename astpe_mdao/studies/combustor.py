@@ -13,7 +13,7 @@ import openmdao.api as om
 from astpe_mdao.components.combustor import _SPEC_INPUTS, Combustor
 from astpe_mdao.errors import AstpeAnalysisError
 from astpe_mdao.schema import DEG, REQUIRED, Field, quantity
-from astpe_mdao.studies.base import Study, register
+from astpe_mdao.studies.base import Study, case_option, register
 
 
 def _combustor_section():
@@ -315,7 +315,7 @@ class CombustorGroup(om.Group):
     """The UCDA scramjet combustor alone at a given entry state (study ``combustor``)."""
 
     def initialize(self):
-        self.options.declare("case", desc="validated astpe_mdao.case.Case", recordable=False)
+        case_option(self)
 
     def setup(self):
         case = self.options["case"]
