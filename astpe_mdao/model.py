@@ -298,17 +298,17 @@ class CombustorStudy(om.Group):
 
     def setup(self):
         from astpe_mdao.case import INPUTS, combustor_spec
-        from astpe_mdao.components.combustor import _SPEC_INPUTS, Combustor
+        from astpe_mdao.components.combustor import SPEC_INPUTS, Combustor
 
         case = self.options["case"]
         c = case.vehicle.combustor
         spec = combustor_spec(case.data["vehicle"])
         design = om.IndepVarComp()
         units = {"p_in": "Pa", "T_in": "K", "mixing_length": "m"}
-        units.update({k: u for k, (u, _) in _SPEC_INPUTS.items()})
+        units.update({k: u for k, (u, _) in SPEC_INPUTS.items()})
         comb = Combustor(spec=spec, n_out=c.n_out, rtol=c.rtol)
         for name, (key, field) in INPUTS["combustor"].items():
-            if name in _SPEC_INPUTS and not comb.has_spec_input(name):
+            if name in SPEC_INPUTS and not comb.has_spec_input(name):
                 continue  # e.g. the lengths of a combustor with an area profile
             value = getattr(c, key.rsplit(".", 1)[1])
             design.add_output(name, value, units=units.get(name, "unitless"), desc=field.doc)

@@ -15,7 +15,7 @@ from astpe_mdao.vehicle.combustor import CombustorSpec, run_combustor
 #: Geometry and injection inputs: CombustorSpec field -> (units, desc). The spec gives the
 #: defaults; a field that the spec replaces (the lengths by an area profile, the injector
 #: station by fuel ports) is not an input.
-_SPEC_INPUTS = {
+SPEC_INPUTS = {
     "width": ("m", "combustor width (constant)"),
     "entry_height": ("m", "combustor entry height"),
     "constant_length": ("m", "constant-area length from the entry"),
@@ -27,7 +27,7 @@ _SPEC_INPUTS = {
 }
 
 #: Scalar outputs: name -> (units, desc).
-_SCALARS = {
+SCALAR_OUTPUTS = {
     "p_exit": ("Pa", "combustor exit static pressure"),
     "T_exit": ("K", "combustor exit static temperature"),
     "M_exit": ("unitless", "combustor exit frozen Mach number"),
@@ -59,14 +59,14 @@ class Combustor(om.ExplicitComponent):
                  "treatment, AIAA 2010-1122 after Figure 26) instead of complex step")
 
     def has_spec_input(self, name):
-        """Whether the spec field ``name`` of ``_SPEC_INPUTS`` is an input (the lengths are not
+        """Whether the spec field ``name`` of ``SPEC_INPUTS`` is an input (the lengths are not
         with an area profile, the injector station is not with fuel ports)."""
         spec = self.options["spec"]
         if name in ("constant_length", "expanding_length"):
             return spec.area_x is None
         if name == "injector_x":
             return not spec.ports
-        return name in _SPEC_INPUTS
+        return name in SPEC_INPUTS
 
     def setup(self):
         n = self.options["n_out"]
@@ -85,11 +85,11 @@ class Combustor(om.ExplicitComponent):
             units="unitless",
             desc="mixed fraction of the fuel at the end of the mixing length",
         )
-        self._spec_inputs = [k for k in _SPEC_INPUTS if self.has_spec_input(k)]
+        self._spec_inputs = [k for k in SPEC_INPUTS if self.has_spec_input(k)]
         for k in self._spec_inputs:
-            units, desc = _SPEC_INPUTS[k]
+            units, desc = SPEC_INPUTS[k]
             self.add_input(k, getattr(spec, k), units=units, desc=desc)
-        for name, (units, desc) in _SCALARS.items():
+        for name, (units, desc) in SCALAR_OUTPUTS.items():
             self.add_output(name, 0.0, units=units, desc=desc)
         self.add_output("x_profile", np.zeros(n), units="m", desc="profile stations")
         self.add_output("M_profile", np.zeros(n), units="unitless", desc="frozen Mach number")
@@ -102,7 +102,7 @@ class Combustor(om.ExplicitComponent):
                         desc="mass fractions, one row per species of the mechanism "
                              f"({', '.join(self._species)})")
         # cs through the whole solve; ignition_x is discrete, the stations move with the length
-        of = [k for k in _SCALARS if k != "ignition_x"] + [
+        of = [k for k in SCALAR_OUTPUTS if k != "ignition_x"] + [
             "M_profile", "p_profile", "T_profile", "u_profile", "rho_profile", "Y_profile"]
         # The hybrid step: relative 1e-6 (the combustor solve is converged to rtol 1e-6 or
         # tighter; with the same steps in both runs its error largely cancels).
@@ -153,4 +153,3 @@ class Combustor(om.ExplicitComponent):
         outputs["u_profile"] = r.u
         outputs["rho_profile"] = r.rho
         outputs["Y_profile"] = r.Y
-        self._last = r

@@ -13,31 +13,14 @@ step, and OpenMDAO evaluates only the columns a requested derivative needs.
 import numpy as np
 import openmdao.api as om
 
-from astpe_mdao.components.ucda import add_sem_inputs, sem_from_inputs
+from astpe_mdao.components.sem_base import SEMComponent, add_sem_inputs, declare_sem_options
 from astpe_mdao.vehicle import flowpath as fp
-from astpe_mdao.vehicle.aero import _lump
+from astpe_mdao.vehicle.aero import lump_to_nodes
 from astpe_mdao.vehicle.combustor import air_frozen_mach
-from astpe_mdao.vehicle.geometry import SEMParams, build_geometry
 from astpe_mdao.vehicle.inlet import R_AIR, InletGeometry, inlet_flow
 
 #: Standard gravity for the specific impulse, m/s^2 (CGPM 1901; NIST SP 330).
 G0 = 9.80665
-
-
-class _SEMComp(om.ExplicitComponent):
-    """A component with the SEM inputs; caches the geometry on the exact input values."""
-
-    def _declare_common(self):
-        self.options.declare("n_ramps", types=int, default=2, lower=1, desc="inlet ramps")
-        self.options.declare("gamma", types=float, default=1.4, desc="air ratio of specific heats")
-
-    def _geometry(self, inputs):
-        key = b"".join(np.asarray(inputs[n]).tobytes() for n in SEMParams.names())
-        cache = getattr(self, "_gcache", None)
-        if cache is None or cache[0] != key:
-            cache = (key, build_geometry(sem_from_inputs(inputs), gamma=self.options["gamma"]))
-            self._gcache = cache
-        return cache[1]
 
 
 #: EngineInletComp outputs: name -> (units, desc).
@@ -56,13 +39,12 @@ _INLET_OUT = {
 }
 
 
-class EngineInletComp(_SEMComp):
+class EngineInletComp(SEMComponent):
     """The SEM inlet at the flight condition: captured flow, isolator-entrance state and the
     loads on the internal walls between the cowl plane and the throat."""
 
     def initialize(self):
-        self._declare_common()
-        self.options.declare("n_nodes", types=int, default=21, lower=3, desc="structural nodes")
+        declare_sem_options(self.options, "n_ramps", "gamma", "n_nodes")
 
     def setup(self):
         add_sem_inputs(self, self.options["n_ramps"])
@@ -79,7 +61,7 @@ class EngineInletComp(_SEMComp):
         self.declare_partials("*", "*", method="cs")
 
     def compute(self, inputs, outputs):
-        g = self._geometry(inputs)
+        g = self.sem_geometry(inputs)
         p = g.params
         gam = self.options["gamma"]
         ig = InletGeometry(corner_x=g.corner_x, corner_y=-g.corner_z, x_lip=g.x_lip,
@@ -104,7 +86,7 @@ class EngineInletComp(_SEMComp):
         outputs["M_y_inlet"] = loads.m_y
         x_nodes = g.length * np.linspace(0.0, 1.0, self.options["n_nodes"])
         xm = 0.5 * (g.x_lip + g.x_shoulder)
-        nodal = _lump(np.stack([xm]), np.stack([loads.f_z]), x_nodes)
+        nodal = lump_to_nodes(np.stack([xm]), np.stack([loads.f_z]), x_nodes)
         outputs["line_load_inlet"] = nodal / _tributary(x_nodes)
 
 
@@ -153,11 +135,11 @@ class CombustorEntryComp(om.ExplicitComponent):
         outputs["duct_injector_x"] = inputs["isolator_length"] + inputs["injector_station"]
 
 
-class EngineLoadsComp(_SEMComp):
+class EngineLoadsComp(SEMComponent):
     """Axial load on the isolator/combustor walls and the isolator's unstart check."""
 
     def initialize(self):
-        self._declare_common()
+        declare_sem_options(self.options, "n_ramps", "gamma")
 
     def setup(self):
         add_sem_inputs(self, self.options["n_ramps"])
@@ -182,7 +164,7 @@ class EngineLoadsComp(_SEMComp):
         self.declare_partials("*", "*", method="cs")
 
     def compute(self, inputs, outputs):
-        g = self._geometry(inputs)
+        g = self.sem_geometry(inputs)
         outputs["isolator_margin"] = fp.isolator_margin(
             inputs["M_throat"][0], inputs["p_throat"][0], inputs["combustor_p_max"][0],
             self.options["gamma"])
@@ -194,20 +176,17 @@ class EngineLoadsComp(_SEMComp):
         outputs["M_y_engine"] = loads.m_y
 
 
-class NozzleComp(_SEMComp):
+class NozzleComp(SEMComponent):
     """The SEM nozzle by the planar method of characteristics, with the flap (``delta``)."""
 
     def initialize(self):
-        self._declare_common()
+        # T_wall: the nozzle wall temperature for friction and heating.
+        declare_sem_options(self.options, "n_ramps", "gamma", "n_nodes", "T_wall", "transition",
+                            T_wall=1000.0)
         self.options.declare("n_chars", types=int, default=12, lower=2,
                              desc="characteristics of the ramp-corner fan")
         self.options.declare("n_wall", types=int, default=41, lower=2,
                              desc="stations of the wall distributions")
-        self.options.declare("n_nodes", types=int, default=21, lower=3, desc="structural nodes")
-        self.options.declare("T_wall", types=float, default=1000.0,
-                             desc="nozzle wall temperature for friction and heating, K")
-        self.options.declare("transition", types=float, default=250.0,
-                             desc="transition Re_theta/M_e")
 
     def setup(self):
         o = self.options
@@ -257,7 +236,7 @@ class NozzleComp(_SEMComp):
 
     def compute(self, inputs, outputs):
         o = self.options
-        g = self._geometry(inputs)
+        g = self.sem_geometry(inputs)
         x_nodes = g.length * np.linspace(0.0, 1.0, o["n_nodes"])
         r = fp.nozzle_loads(
             g, inputs["delta"][0], inputs["combustor_p_exit"][0], inputs["combustor_M_exit"][0],
@@ -285,7 +264,6 @@ class NozzleComp(_SEMComp):
         outputs["nozzle_q_wall"] = r.q_wall
         outputs["line_load_nozzle"] = r.nodal_z / _tributary(x_nodes)
         outputs["nozzle_flap_fallback"] = 1.0 if r.flap_fallback else 0.0
-        self._last = r
 
 
 def _tributary(x):
@@ -305,9 +283,7 @@ class ForceAssemblyComp(om.ExplicitComponent):
     """
 
     def initialize(self):
-        self.options.declare("n_nodes", types=int, default=21, lower=3, desc="structural nodes")
-        self.options.declare("n_modes", types=int, default=0, lower=0, desc="elastic modes")
-        self.options.declare("gamma", types=float, default=1.4, desc="air ratio of specific heats")
+        declare_sem_options(self.options, "n_nodes", "n_modes", "gamma")
 
     def setup(self):
         n, m = self.options["n_nodes"], self.options["n_modes"]

@@ -8,6 +8,7 @@ flight condition. ``Inlet`` groups the two. Partials are complex step (DESIGN.md
 import numpy as np
 import openmdao.api as om
 
+from astpe_mdao.components.sem_base import declare_sem_options
 from astpe_mdao.vehicle.inlet import R_AIR, InletGeometry, inlet_flow, inlet_geometry
 
 
@@ -15,8 +16,7 @@ class InletGeometryComp(om.ExplicitComponent):
     """Shock-on-lip geometry of a planar multi-ramp inlet (design Mach number, alpha = 0)."""
 
     def initialize(self):
-        self.options.declare("n_ramps", types=int, default=3, lower=1, desc="number of ramps")
-        self.options.declare("gamma", types=float, default=1.4, desc="ratio of specific heats")
+        declare_sem_options(self.options, "n_ramps", "gamma", n_ramps=3)
 
     def setup(self):
         n = self.options["n_ramps"]
@@ -152,8 +152,7 @@ class InletFlowComp(om.ExplicitComponent):
     """Off-design inlet flow: mass capture, cowl-plane and isolator-entrance states."""
 
     def initialize(self):
-        self.options.declare("n_ramps", types=int, default=3, lower=1, desc="number of ramps")
-        self.options.declare("gamma", types=float, default=1.4, desc="ratio of specific heats")
+        declare_sem_options(self.options, "n_ramps", "gamma", n_ramps=3)
         self.options.declare("R", types=float, default=R_AIR, desc="gas constant, J/(kg K)")
 
     def setup(self):
@@ -218,8 +217,7 @@ class Inlet(om.Group):
     """The UCDA inlet: shock-on-lip geometry, then the flow at the flight condition."""
 
     def initialize(self):
-        self.options.declare("n_ramps", types=int, default=3, lower=1, desc="number of ramps")
-        self.options.declare("gamma", types=float, default=1.4, desc="ratio of specific heats")
+        declare_sem_options(self.options, "n_ramps", "gamma", n_ramps=3)
 
     def setup(self):
         n, g = self.options["n_ramps"], self.options["gamma"]

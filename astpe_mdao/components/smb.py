@@ -175,4 +175,3 @@ class SMB(om.ExplicitComponent):
             outputs["mode_shape_stations"] = shapes_at(modes, inputs["x_stations"])[0]
         outputs["sizing_iterations"] = iters
         outputs["load_factor"] = np.array([lc.lift for lc in loads]) / (mass.total * G0)
-        self._last = (modes, mass, env)

@@ -57,4 +57,3 @@ class TPSOPT(om.ExplicitComponent):
         outputs["T_surf_max"] = [r.T_surf_max[pp == i][np.argmax(np.real(r.T_surf_max[pp == i]))]
                                  for i in range(P)]
         outputs["m_tps"] = pr.mass_distribution(r.thickness, inputs["x_nodes"])
-        self._last = r

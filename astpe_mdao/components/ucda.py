@@ -9,8 +9,14 @@ their complex-step partials run through the whole chain (DESIGN.md section 4).
 import numpy as np
 import openmdao.api as om
 
-from astpe_mdao.vehicle.aero import Discretisation, build_panels, external_aero
-from astpe_mdao.vehicle.geometry import BOUNDS, SEMParams, build_geometry
+from astpe_mdao.components.sem_base import (
+    SEMComponent,
+    add_sem_inputs,
+    declare_sem_options,
+    sem_key,
+)
+from astpe_mdao.vehicle.aero import N_INNER, Discretisation, build_panels, external_aero
+from astpe_mdao.vehicle.geometry import body_properties
 
 #: SEM outputs of the geometry component: name -> (units, desc).
 _GEOM_OUTPUTS = {
@@ -65,44 +71,19 @@ _AERO_SURFACE = {
 }
 
 
-def add_sem_inputs(comp, n_ramps):
-    """Declare one input per SEM design variable on ``comp`` (defaults: mid-range)."""
-    for name in SEMParams.names():
-        lo, hi, units, desc = BOUNDS[name]
-        if name == "ramp_angles":
-            comp.add_input(name, np.full(n_ramps, np.radians(4.0)), units=units, desc=desc)
-        else:
-            comp.add_input(name, 0.5 * (lo + hi), units=units, desc=desc)
-
-
 def _declare_aero_options(options):
     """Options shared by ExternalAeroComp and the UCDA group."""
-    options.declare("n_ramps", types=int, default=2, lower=1, desc="inlet ramps")
-    options.declare("n_nodes", types=int, default=21, lower=3, desc="structural nodes")
-    options.declare("n_modes", types=int, default=0, lower=0, desc="elastic modes")
-    options.declare("gamma", types=float, default=1.4, desc="ratio of specific heats")
-    options.declare("T_wall", types=float, default=300.0, desc="wall temperature, K")
-    options.declare("transition", types=float, default=250.0, desc="transition Re_theta/M_e")
+    declare_sem_options(options, "n_ramps", "n_nodes", "n_modes", "gamma", "T_wall",
+                        "transition")
     options.declare("power_on", types=bool, default=False,
                     desc="engine on: the nozzle ramp and flap under the engine carry the exhaust")
 
 
-def sem_from_inputs(inputs):
-    """:class:`SEMParams` from the component inputs (scalars unwrapped)."""
-    kw = {}
-    for name in SEMParams.names():
-        v = inputs[name]
-        kw[name] = v if name == "ramp_angles" else v[0]
-    return SEMParams(**kw)
-
-
-class SEMGeometryComp(om.ExplicitComponent):
+class SEMGeometryComp(SEMComponent):
     """SEM geometry: volume, areas, reference quantities and the section properties for SMB."""
 
     def initialize(self):
-        self.options.declare("n_ramps", types=int, default=2, lower=1, desc="inlet ramps")
-        self.options.declare("n_nodes", types=int, default=21, lower=3, desc="structural nodes")
-        self.options.declare("gamma", types=float, default=1.4, desc="ratio of specific heats")
+        declare_sem_options(self.options, "n_ramps", "n_nodes", "gamma")
 
     def setup(self):
         add_sem_inputs(self, self.options["n_ramps"])
@@ -115,9 +96,7 @@ class SEMGeometryComp(om.ExplicitComponent):
         self.declare_partials("*", "*", method="cs")
 
     def compute(self, inputs, outputs):
-        from astpe_mdao.vehicle.geometry import body_properties
-
-        g = build_geometry(sem_from_inputs(inputs), gamma=self.options["gamma"])
+        g = self.sem_geometry(inputs)
         props = body_properties(g)
         for name in ("volume", "wetted_area", "planform_area", "base_area"):
             outputs[name] = props[name]
@@ -138,7 +117,7 @@ class SEMGeometryComp(om.ExplicitComponent):
         outputs["section_area"] = sec["area"]
 
 
-class ExternalAeroComp(om.ExplicitComponent):
+class ExternalAeroComp(SEMComponent):
     """UCDA external aerodynamics: modified shock-expansion surface flow, Eckert friction and
     heating, forces, moments, control-surface loads, line loads and generalised forces."""
 
@@ -189,33 +168,26 @@ class ExternalAeroComp(om.ExplicitComponent):
 
     def _n_panels(self):
         d = self.options["disc"]
-        from astpe_mdao.vehicle.aero import N_INNER
-
         strips = N_INNER + d.outer_strips + d.upper_strips
         return strips * d.n_points(self.options["n_ramps"])
 
-    def _geometry(self, inputs):
+    def _geometry_and_panels(self, inputs):
         """Geometry and panels, rebuilt only when the geometric inputs or delta change.
 
         Flight-condition sweeps, trim iterations and the complex-step columns of mach, alpha,
         p_inf, ... reuse them (the key holds the exact input values, imaginary parts included).
         """
-        gkey = b"".join(np.asarray(inputs[n]).tobytes() for n in SEMParams.names())
-        pkey = gkey + np.asarray(inputs["delta"]).tobytes()
-        cache = getattr(self, "_cache", None)
-        if cache is not None and cache[0] == pkey:
-            return cache[1], cache[2]
-        if cache is not None and cache[0][: len(gkey)] == gkey and len(cache[0]) == len(pkey):
-            g = cache[1]
-        else:
-            g = build_geometry(sem_from_inputs(inputs), gamma=self.options["gamma"])
-        panels = build_panels(g, inputs["delta"][0], self.options["disc"])
-        self._cache = (pkey, g, panels)
-        return g, panels
+        g = self.sem_geometry(inputs)
+        pkey = sem_key(inputs) + np.asarray(inputs["delta"]).tobytes()
+        cache = getattr(self, "_panel_cache", None)
+        if cache is None or cache[0] != pkey:
+            cache = (pkey, build_panels(g, inputs["delta"][0], self.options["disc"]))
+            self._panel_cache = cache
+        return g, cache[1]
 
     def compute(self, inputs, outputs):
         o = self.options
-        g, panels = self._geometry(inputs)
+        g, panels = self._geometry_and_panels(inputs)
         kw = {}
         if o["n_modes"]:
             kw = {"eta": inputs["eta"], "mode_shape": inputs["mode_shape"]}
@@ -293,7 +265,7 @@ class UCDA(om.Group):
         self._setup_engine(aero, spec, common)
 
     def _setup_engine(self, aero, spec, common):
-        from astpe_mdao.components.combustor import _SCALARS, Combustor
+        from astpe_mdao.components.combustor import SCALAR_OUTPUTS, Combustor
         from astpe_mdao.components.engine import (
             CombustorEntryComp,
             EngineInletComp,
@@ -322,7 +294,7 @@ class UCDA(om.Group):
         if not spec.ports:
             ins.append(("injector_x", "duct_injector_x"))
         keep = ("combustion_efficiency", "mdot_fuel")
-        outs = [(n, n if n in keep else f"combustor_{n}") for n in _SCALARS]
+        outs = [(n, n if n in keep else f"combustor_{n}") for n in SCALAR_OUTPUTS]
         outs += [(n, f"combustor_{n}") for n in ("x_profile", "M_profile", "p_profile",
                                                  "T_profile", "u_profile", "rho_profile",
                                                  "Y_profile")]

@@ -20,11 +20,11 @@ def combustor_profiles(case, values, path):
     spec = combustor_spec(case.data["vehicle"])
     from dataclasses import replace
 
-    from astpe_mdao.components.combustor import _SPEC_INPUTS
+    from astpe_mdao.components.combustor import SPEC_INPUTS
 
     # the geometry and injection inputs at the run's final values (a DOE or optimisation)
     spec = replace(spec, **{k: float(np.ravel(values[k]["value"])[0])
-                            for k in _SPEC_INPUTS if k in values})
+                            for k in SPEC_INPUTS if k in values})
     r = run_combustor(spec, v["p_in"], v["T_in"], v["M_in"], v["phi"], v["area_ratio"],
                       mixing_length=v["mixing_length"],
                       mixing_efficiency=v["mixing_efficiency"], rtol=c.rtol, n_out=c.n_out)

@@ -533,7 +533,7 @@ def external_aero(
     j_te = int(np.nonzero(cowl)[0][-1])
     # Line load: vertical panel forces lumped on the structural nodes with hat functions.
     fz_panel = 2.0 * f[2]
-    nodal = _lump(r[0].ravel(), fz_panel.ravel(), x_nodes)
+    nodal = lump_to_nodes(r[0].ravel(), fz_panel.ravel(), x_nodes)
     trib = np.concatenate([[0.5 * (x_nodes[1] - x_nodes[0])],
                            0.5 * (x_nodes[2:] - x_nodes[:-2]),
                            [0.5 * (x_nodes[-1] - x_nodes[-2])]])
@@ -632,8 +632,28 @@ def _flap_rest_loads(panels, flow, fl, vhat, p_inf, x_ref, z_ref, visc):
     return fs, m
 
 
-def _lump(x, f, x_nodes):
-    """Nodal forces from point forces ``f`` at ``x`` by linear (hat-function) shares."""
+def lump_to_nodes(x, f, x_nodes):
+    """Nodal forces from point forces by linear (hat-function) shares.
+
+    A force at ``x`` between nodes ``x_i`` and ``x_i+1`` gives ``1 - t`` of itself to node ``i``
+    and ``t`` to node ``i+1``, ``t = (x - x_i) / (x_i+1 - x_i)``; forces outside the node range
+    go to the end segment by the same (extrapolated) shares. The total force and its moment
+    about any point are kept. Complex-step safe (the segment search uses the real parts only).
+
+    Parameters
+    ----------
+    x : array_like
+        Stations of the point forces, same length as ``f``.
+    f : array_like
+        The point forces (real or complex).
+    x_nodes : array_like
+        Ascending node stations, at least two.
+
+    Returns
+    -------
+    numpy.ndarray
+        The nodal forces, one per node.
+    """
     xn = real(x_nodes)
     i = np.clip(np.searchsorted(xn, real(x), side="right") - 1, 0, len(xn) - 2)
     t = (x - x_nodes[i]) / (x_nodes[i + 1] - x_nodes[i])

@@ -40,7 +40,7 @@ from astpe_mdao.csmath import cs_where, real, scalar_root
 from astpe_mdao.errors import InletUnstartError, NozzleShockError
 from astpe_mdao.gasdynamics import normal_shock, oblique_shock
 from astpe_mdao.gasdynamics.expansion import prandtl_meyer, prandtl_meyer_inverse
-from astpe_mdao.vehicle.aero import _lump
+from astpe_mdao.vehicle.aero import lump_to_nodes
 from astpe_mdao.vehicle.nozzle.sern import sern_flow
 from astpe_mdao.vehicle.viscous import panel_friction
 
@@ -483,10 +483,10 @@ def nozzle_loads(g, delta, p_c, mach_c, T_c, gamma_c, p_ext_ref, mach_ext, p_inf
     nodal = None
     if x_nodes is not None:
         xg = g.x_combustor_exit
-        nodal = _lump(np.concatenate([xm0 + xg, xm1 + xg]), np.concatenate([sz0, sz1]),
-                      x_nodes)
-        nodal = nodal + _lump(0.5 * (xc[1:] + xc[:-1]) + xg,
-                              -0.5 * (pgc[1:] + pgc[:-1]) * np.diff(xc) * w, x_nodes)
+        nodal = lump_to_nodes(np.concatenate([xm0 + xg, xm1 + xg]), np.concatenate([sz0, sz1]),
+                              x_nodes)
+        nodal = nodal + lump_to_nodes(0.5 * (xc[1:] + xc[:-1]) + xg,
+                                      -0.5 * (pgc[1:] + pgc[:-1]) * np.diff(xc) * w, x_nodes)
     return NozzleLoads(
         loads=loads,
         flap=Loads(flap_fx, flap_fz, 0.0 * flap_fz),
