@@ -272,6 +272,41 @@ def _tributary(x):
                            [0.5 * (x[-1] - x[-2])]])
 
 
+def _tributary_jacobian(n):
+    """d(_tributary(x))/dx for ``n`` nodes: a constant n x n matrix of +-1/2 entries."""
+    d = np.zeros((n, n))
+    d[0, :2] = -0.5, 0.5
+    d[-1, -2:] = -0.5, 0.5
+    i = np.arange(1, n - 1)
+    d[i, i - 1] = -0.5
+    d[i, i + 1] = 0.5
+    return d
+
+
+#: The parts each body-axis total of ForceAssemblyComp sums: total -> parts (the quasi-1-D duct
+#: of the engine has no net vertical load).
+_PARTS = {"F_x": ("aero", "inlet", "engine", "nozzle"), "F_z": ("aero", "inlet", "nozzle"),
+          "M_y": ("aero", "inlet", "engine", "nozzle")}
+#: The inputs of the thrust, I_e - mdot_0 V_0 with V_0 = M a.
+_THRUST_IN = ("gross_thrust", "mdot_capture", "mach", "a_inf")
+#: The inputs of the force coefficients' denominator q S, q = gamma p M^2 / 2.
+_QS_IN = ("p_inf", "mach", "planform_area")
+
+
+def _quotient(num, den):
+    """``num / den`` and its gradient, each given as (value, {input: derivative})."""
+    v = num[0] / den[0]
+    grad = {k: d / den[0] for k, d in num[1].items()}
+    for k, d in den[1].items():
+        grad[k] = grad.get(k, 0.0) - v * d / den[0]
+    return v, grad
+
+
+def _union(*names):
+    """The names of the iterables in order, each once."""
+    return list(dict.fromkeys(n for group in names for n in group))
+
+
 class ForceAssemblyComp(om.ExplicitComponent):
     """Vehicle totals of the power-on SEM in one control volume (astpe_mdao.vehicle.flowpath).
 
@@ -280,6 +315,9 @@ class ForceAssemblyComp(om.ExplicitComponent):
     the captured air's freestream momentum, thrust = I_e - mdot_0 V_0 (Heiser and Pratt 1994
     sec. 4.2); drag is thrust minus the net force along the flight path, so thrust - drag is
     that net force. Lift is the wind-axis normal force; Isp = thrust / (mdot_fuel g0).
+
+    Pure algebra: the partials are analytic, with the diagonal line-load blocks (and the
+    diagonal and row-wise ``Q_eta`` blocks) declared sparse (DESIGN.md section 4).
     """
 
     def initialize(self):
@@ -289,9 +327,7 @@ class ForceAssemblyComp(om.ExplicitComponent):
         n, m = self.options["n_nodes"], self.options["n_modes"]
         for q, units, what in (("F_x", "N", "forward"), ("F_z", "N", "down"),
                                ("M_y", "N*m", "nose up")):
-            for part in ("aero", "inlet", "engine", "nozzle"):
-                if q == "F_z" and part == "engine":
-                    continue  # the quasi-1-D duct has no net vertical load
+            for part in _PARTS[q]:
                 self.add_input(f"{q}_{part}", 0.0, units=units, desc=f"{q} ({what}) of {part}")
             self.add_output(q, 0.0, units=units, desc=f"total body-axis {q} ({what})")
         for name, val, units, desc in (
@@ -334,7 +370,35 @@ class ForceAssemblyComp(om.ExplicitComponent):
             self.add_output("Q_eta", np.zeros(m), units="N*m",
                             desc="generalised forces of the whole vehicle (the engine's loads "
                                  "on the undeformed flowpath)")
-        self.declare_partials("*", "*", method="cs")
+        self._declare_analytic_partials(n, m)
+
+    def _declare_analytic_partials(self, n, m):
+        """Declare the nonzero partials (sums: constant 1; line loads: diagonal)."""
+        for q, parts in _PARTS.items():
+            for part in parts:
+                self.declare_partials(q, f"{q}_{part}", val=1.0)
+        forces = _union([f"F_x_{p}" for p in _PARTS["F_x"]], [f"F_z_{p}" for p in _PARTS["F_z"]],
+                        ["alpha"])
+        moments = [f"M_y_{p}" for p in _PARTS["M_y"]]
+        self.declare_partials("thrust", _THRUST_IN)
+        self.declare_partials(["lift", "net_axial_force"], forces)
+        self.declare_partials("drag", _union(forces, _THRUST_IN))
+        self.declare_partials("specific_impulse", _union(_THRUST_IN, ["mdot_fuel"]))
+        self.declare_partials("C_L", _union(forces, _QS_IN))
+        self.declare_partials("C_D", _union(forces, _THRUST_IN, _QS_IN))
+        self.declare_partials("C_T", _union(_THRUST_IN, _QS_IN))
+        self.declare_partials("C_M", _union(moments, _QS_IN, ["length"]))
+        ar = np.arange(n)
+        for part in ("aero", "nozzle", "inlet"):
+            self.declare_partials("line_load", f"line_load_{part}", rows=ar, cols=ar, val=1.0)
+        if m:
+            am = np.arange(m)
+            self.declare_partials("Q_eta", "Q_eta_aero", rows=am, cols=am, val=1.0)
+            self.declare_partials("Q_eta", ["line_load_nozzle", "line_load_inlet", "x_nodes"])
+            # Q_i = ... + sum_j mode_shape[i, j] nodal_j: row i sees row i of mode_shape only.
+            self.declare_partials("Q_eta", "mode_shape", rows=np.repeat(am, n),
+                                  cols=np.arange(m * n))
+            self._dtrib = _tributary_jacobian(n)
 
     def compute(self, inputs, outputs):
         def s(name):
@@ -368,3 +432,50 @@ class ForceAssemblyComp(om.ExplicitComponent):
         if self.options["n_modes"]:
             nodal = engine * _tributary(inputs["x_nodes"])
             outputs["Q_eta"] = inputs["Q_eta_aero"] + inputs["mode_shape"] @ nodal
+
+    def compute_partials(self, inputs, partials):
+        def s(name):
+            return inputs[name][0]
+
+        fx = s("F_x_aero") + s("F_x_inlet") + s("F_x_engine") + s("F_x_nozzle")
+        fz = s("F_z_aero") + s("F_z_inlet") + s("F_z_nozzle")
+        my = s("M_y_aero") + s("M_y_inlet") + s("M_y_engine") + s("M_y_nozzle")
+        a = s("alpha")
+        ca, sa = np.cos(a), np.sin(a)
+        fx_in = [f"F_x_{p}" for p in _PARTS["F_x"]]
+        fz_in = [f"F_z_{p}" for p in _PARTS["F_z"]]
+        # along = ca fx + sa fz, lift = sa fx - ca fz (compute: geometry frame -> wind axes)
+        along = (ca * fx + sa * fz, {**dict.fromkeys(fx_in, ca), **dict.fromkeys(fz_in, sa),
+                                     "alpha": -sa * fx + ca * fz})
+        lift = (sa * fx - ca * fz, {**dict.fromkeys(fx_in, sa), **dict.fromkeys(fz_in, -ca),
+                                    "alpha": ca * fx + sa * fz})
+        mach, a_inf, mdot = s("mach"), s("a_inf"), s("mdot_capture")
+        thrust = (s("gross_thrust") - mdot * mach * a_inf,
+                  {"gross_thrust": 1.0, "mdot_capture": -mach * a_inf, "mach": -mdot * a_inf,
+                   "a_inf": -mdot * mach})
+        drag = (thrust[0] - along[0], dict(thrust[1]))
+        for k, d in along[1].items():
+            drag[1][k] = drag[1].get(k, 0.0) - d
+        moment = (my, dict.fromkeys([f"M_y_{p}" for p in _PARTS["M_y"]], 1.0))
+        gam, p_inf, sref, lref = self.options["gamma"], s("p_inf"), s("planform_area"), s("length")
+        q = 0.5 * gam * p_inf * mach**2
+        qs = (q * sref, {"p_inf": 0.5 * gam * mach**2 * sref, "mach": gam * p_inf * mach * sref,
+                         "planform_area": q})
+        qsl = (qs[0] * lref, {**{k: d * lref for k, d in qs[1].items()}, "length": qs[0]})
+        fuel = (s("mdot_fuel") * G0, {"mdot_fuel": G0})
+        for name, (_, grad) in (
+            ("lift", lift), ("net_axial_force", along), ("thrust", thrust), ("drag", drag),
+            ("specific_impulse", _quotient(thrust, fuel)), ("C_L", _quotient(lift, qs)),
+            ("C_D", _quotient(drag, qs)), ("C_T", _quotient(thrust, qs)),
+            ("C_M", _quotient(moment, qsl)),
+        ):
+            for wrt, d in grad.items():
+                partials[name, wrt] = d
+        if self.options["n_modes"]:
+            shape = inputs["mode_shape"]
+            engine = inputs["line_load_nozzle"] + inputs["line_load_inlet"]
+            trib = _tributary(inputs["x_nodes"])
+            partials["Q_eta", "line_load_nozzle"] = shape * trib
+            partials["Q_eta", "line_load_inlet"] = shape * trib
+            partials["Q_eta", "mode_shape"] = np.tile(engine * trib, shape.shape[0])
+            partials["Q_eta", "x_nodes"] = (shape * engine) @ self._dtrib

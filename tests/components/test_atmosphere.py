@@ -7,7 +7,6 @@ DESIGN.md section 4: cs partials checked against central finite differences.
 import numpy as np
 import openmdao.api as om
 import pytest
-from openmdao.utils.assert_utils import assert_check_partials
 
 from astpe_mdao.atmosphere import atmosphere, us76
 from astpe_mdao.components.atmosphere import Atmosphere
@@ -24,31 +23,31 @@ def make_problem(altitudes, **options):
     return prob
 
 
-def test_values_and_partials_below_86km():
+def test_values_and_partials_below_86km(assert_partials):
     """5 nodes over 0-80 km: outputs equal us76 (USSA76); cs partials vs central FD (1 m step).
 
-    Central-difference truncation with a 1 m step is ~(1/6000)^2 ~ 3e-8 relative.
+    Central-difference truncation with a 1 m step is ~(1/6000)^2 ~ 3e-8 relative (the scale
+    height is ~6 km), below rtol 1e-6; USSA76 is closed-form (the default noise).
     """
     z = np.array([500.0, 15000.0, 30000.0, 55000.0, 78000.0])
     prob = make_problem(z)
     ref = us76(z)
     for name, field in OUT.items():
         np.testing.assert_allclose(prob.get_val(name), getattr(ref, field), rtol=1e-14)
-    data = prob.check_partials(method="fd", form="central", step=1.0, out_stream=None)
-    assert_check_partials(data, atol=1e-10, rtol=1e-6)
+    assert_partials(prob, step=1.0, rtol=1e-6)
 
 
-def test_partials_above_86km():
+def test_partials_above_86km(assert_partials):
     """One node at 120 km (NRLMSISE-00 via pymsis): cs (an FD of float32 MSIS) vs central FD.
 
-    Step 100 m; both sides carry the float32 noise of pymsis (measured ~1e-4), hence rtol 1e-3.
+    Step 100 m; both sides carry the float32 noise of pymsis (measured ~1e-4), hence rtol 1e-3
+    and the noise of two float32 roundings (the cs side is itself a difference of pymsis).
     """
     prob = make_problem([120e3])
     ref = atmosphere(120e3)
     for name, field in OUT.items():
         assert prob.get_val(name)[0] == pytest.approx(getattr(ref, field), rel=1e-14)
-    data = prob.check_partials(method="fd", form="central", step=100.0, out_stream=None)
-    assert_check_partials(data, atol=1e-12, rtol=1e-3)
+    assert_partials(prob, step=100.0, rtol=1e-3, noise=2 * float(np.finfo(np.float32).eps))
 
 
 def test_options_reach_msis():

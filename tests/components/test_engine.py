@@ -24,36 +24,61 @@ def prob(_prob):
     return p
 
 
-def _check(prob, comp, rtol=1e-4):
-    data = prob.check_partials(includes=[comp], method="fd", form="central", step=1e-6,
-                               step_calc="rel_avg", minimum_step=1e-7, out_stream=None)
-    worst = 0.0
-    for _, sub in data.items():
-        for (of, wrt), d in sub.items():
-            J = np.asarray(d["J_fwd"])
-            fd = np.asarray(d["J_fd"])
-            scale = np.max(np.abs(J)) + 1e-12
-            err = np.max(np.abs(J - fd)) / scale
-            if scale > 1e-10:
-                worst = max(worst, err)
-                assert err < rtol, f"{comp}: d{of}/d{wrt}: {err:.3g}"
-    return worst
+# The SEM inputs take a relative step 1e-6 of their mean magnitude (at least 1e-7).
+# Central differences of the SEM components at a relative step 1e-6 of each input's mean
+# magnitude (at least 1e-7). Truncation (h / X)^2 / 6 stays below RTOL for inputs that change
+# the outputs on scales X >= 1e-3 of their own size. The outputs come out of marching and
+# iterative physics (the nozzle's method of characteristics, the inlet's shock system) with
+# ~10^3 operations and cancellations (the duct force is a difference of stream thrusts ~100
+# times larger): NOISE ~ 10^3 eps / 2 relative to the largest output entry.
+FD = {"step": 1e-6, "step_calc": "rel_avg", "minimum_step": 1e-7}
+RTOL, NOISE = 1e-6, 1e-13
 
 
 @pytest.mark.parametrize("comp", ["ucda.combustor_entry", "ucda.engine_loads", "ucda.forces"])
-def test_partials(prob, comp):
-    _check(prob, comp)
+def test_partials(prob, comp, assert_partials):
+    assert_partials(prob, includes=[comp], rtol=RTOL, noise=NOISE, **FD)
 
 
-def test_inlet_partials(prob):
+def test_inlet_partials(prob, assert_partials):
     """The case flies above its shock-on-lip Mach number (6.8): on design the mass capture has
     a kink (full capture above, spillage below), where central differences straddle two
     slopes."""
-    _check(prob, "ucda.inlet")
+    assert_partials(prob, includes=["ucda.inlet"], rtol=RTOL, noise=NOISE, **FD)
 
 
-def test_nozzle_partials(prob):
-    _check(prob, "ucda.nozzle")
+def test_nozzle_partials(prob, assert_partials):
+    assert_partials(prob, includes=["ucda.nozzle"], rtol=RTOL, noise=NOISE, **FD)
+
+
+def test_force_assembly_analytic_partials(assert_partials):
+    """ForceAssemblyComp's analytic, sparse partials (with modes) against central differences
+    at a point where every term is nonzero; pure algebra, so the default noise (64 eps)."""
+    from astpe_mdao.components.engine import ForceAssemblyComp
+
+    n, m = 6, 2
+    p = om.Problem(reports=False)
+    p.model.add_subsystem("forces", ForceAssemblyComp(n_nodes=n, n_modes=m), promotes=["*"])
+    p.setup(force_alloc_complex=True)
+    rng = np.random.default_rng(7)
+    for name in ("F_x_aero", "F_x_inlet", "F_x_engine", "F_x_nozzle", "F_z_aero", "F_z_inlet",
+                 "F_z_nozzle", "M_y_aero", "M_y_inlet", "M_y_engine", "M_y_nozzle"):
+        p.set_val(name, rng.uniform(-5e3, 5e3))
+    for name, val in (("gross_thrust", 9e3), ("mdot_capture", 4.0), ("mdot_fuel", 0.25),
+                      ("mach", 7.0), ("a_inf", 300.0), ("p_inf", 2.2e3), ("alpha", 0.05),
+                      ("planform_area", 3.0), ("length", 5.4)):
+        p.set_val(name, val)
+    for name in ("line_load_aero", "line_load_nozzle", "line_load_inlet"):
+        p.set_val(name, rng.uniform(-2e3, 2e3, n))
+    p.set_val("x_nodes", np.linspace(0.0, 5.4, n) + rng.uniform(-0.1, 0.1, n))
+    p.set_val("Q_eta_aero", rng.uniform(-50.0, 50.0, m))
+    p.set_val("mode_shape", rng.uniform(-1e-2, 1e-2, (m, n)))
+    p.run_model()
+    # rtol: (h / X)^2 / 6 with h = 1e-6 and X >= 0.05 (alpha) is 7e-11; 1e-8 above it.
+    assert_partials(p, rtol=1e-8)
+    J = p.model.forces._subjacs_info  # the line-load blocks are the declared diagonals
+    diag = [v for k, v in J.items() if k[0].endswith("line_load") and v["rows"] is not None]
+    assert len(diag) == 3 and all(len(v["rows"]) == n for v in diag)
 
 
 def test_bookkeeping(prob):

@@ -3,7 +3,7 @@
 import numpy as np
 import openmdao.api as om
 import pytest
-from openmdao.utils.assert_utils import assert_check_partials, assert_check_totals
+from openmdao.utils.assert_utils import assert_check_totals
 
 from astpe_mdao.components.inlet import Inlet, InletFlowComp, InletGeometryComp
 from astpe_mdao.vehicle.inlet import inlet_flow, inlet_geometry
@@ -21,16 +21,16 @@ def _problem(comp, **values):
     return prob
 
 
-def test_geometry_partials():
+def test_geometry_partials(assert_partials):
+    """Step 1e-7 on angles ~0.1 rad and heights ~0.3 m: truncation ~1e-12, far below rtol."""
     prob = _problem(
         InletGeometryComp(n_ramps=3), design_mach=7.0, ramp_angles=RAMPS, capture_height=0.3
     )
-    data = prob.check_partials(method="fd", form="central", step=1e-7, out_stream=None)
-    assert_check_partials(data, atol=1e-7, rtol=1e-6)
+    assert_partials(prob, step=1e-7, rtol=1e-6)
 
 
 @pytest.mark.parametrize("mach", [5.5, 8.5])  # spillage branch and control-volume branch
-def test_flow_partials(mach):
+def test_flow_partials(mach, assert_partials):
     g = inlet_geometry(7.0, RAMPS, 0.3)
     prob = _problem(
         InletFlowComp(n_ramps=3),
@@ -46,9 +46,9 @@ def test_flow_partials(mach):
         y_lip=g.y_lip,
         throat_height=g.throat_height,
     )
-    data = prob.check_partials(method="fd", form="central", step=1e-6, out_stream=None)
-    # Pressures are ~5e4 Pa: central-difference round-off of a zero partial reaches ~3e-5 Pa/m.
-    assert_check_partials(data, atol=1e-4, rtol=1e-6)
+    # Pressures are ~5e4 Pa: the round-off of their central differences, 64 eps 5e4 / 1e-6 =
+    # 7e-4 Pa per unit input, is the helper's noise term.
+    assert_partials(prob, rtol=1e-6)
 
 
 def test_group_matches_the_physics_and_total_derivatives():

@@ -6,7 +6,6 @@ import dataclasses
 import numpy as np
 import openmdao.api as om
 import pytest
-from openmdao.utils.assert_utils import assert_check_partials
 
 from astpe_mdao.components.ucda import UCDA, ExternalAeroComp, SEMGeometryComp
 from astpe_mdao.vehicle.aero import external_aero
@@ -25,13 +24,12 @@ def _problem(comp, base, **values):
     return prob
 
 
-def test_geometry_partials(sem_base):
-    prob = _problem(SEMGeometryComp(n_ramps=2, n_nodes=7), sem_base)
-    data = prob.check_partials(method="fd", form="central", step=1e-6, out_stream=None)
-    assert_check_partials(data, atol=1e-6, rtol=1e-5)
+def test_geometry_partials(sem_base, assert_partials):
+    """Step 1e-6 on inputs of scale >= 1e-2: truncation <= 2e-9, below rtol 1e-6."""
+    assert_partials(_problem(SEMGeometryComp(n_ramps=2, n_nodes=7), sem_base), rtol=1e-6)
 
 
-def test_aero_partials(sem_base):
+def test_aero_partials(sem_base, assert_partials):
     prob = _problem(
         ExternalAeroComp(n_ramps=2, n_nodes=7, n_modes=1),
         sem_base,
@@ -44,24 +42,11 @@ def test_aero_partials(sem_base):
         eta=[0.02],
         mode_shape=np.sin(np.linspace(0, np.pi, 7))[None, :],
     )
-    data = prob.check_partials(
-        method="fd",
-        form="central",
-        step=1e-4,
-        step_calc="rel_avg",
-        out_stream=None,
-        includes=["c"],
-    )
-    for (of, wrt), d in data["c"].items():
-        cs, fd = d["J_fwd"], d["J_fd"]
-        # The spanwise-curvature differences carry ~1e-11 relative round-off into the pressures,
-        # so the central differences use a 1e-4 relative step (truncation ~1e-8); errors are
-        # relative to the Jacobian block plus a round-off floor.
-        f_mag = np.max(np.abs(prob.get_val(of)))
-        x_mag = max(np.max(np.abs(prob.get_val(wrt))), 1e-2)
-        floor = 1e-8 * f_mag / x_mag
-        err = np.max(np.abs(cs - fd))
-        assert err < 2e-5 * np.max(np.abs(fd)) + floor, f"d{of}/d{wrt}: error {err:.2e}"
+    # The spanwise-curvature differences carry ~1e-11 relative round-off into the pressures
+    # (noise), so the central differences take a 1e-4 relative step (roundoff 1e-11 / 1e-4 of
+    # the outputs per unit input); truncation (1e-4 x / X)^2 / 6 < 1e-5 for inputs x that change
+    # the flow on scales X >= x / 100.
+    assert_partials(prob, includes=["c"], step=1e-4, step_calc="rel_avg", rtol=1e-5, noise=1e-11)
 
 
 def test_component_matches_physics(sem_base):
