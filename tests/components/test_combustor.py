@@ -28,7 +28,7 @@ def test_outputs_equal_the_physics():
     assert prob.get_val("ignition_x")[0] > 0.02
 
 
-def test_complex_step_partials_match_central_differences():
+def test_complex_step_partials_match_central_differences(assert_partials):
     """The cs partials through the whole reacting solve against central differences (DESIGN.md
     section 4); both at rtol 1e-10 so that the differences' integration noise stays below their
     truncation error at a relative step of 1e-4."""
@@ -38,17 +38,7 @@ def test_complex_step_partials_match_central_differences():
     for k, v in dict(p_in=1e5, T_in=1200.0, M_in=2.5, phi=0.4, area_ratio=1.5).items():
         prob.set_val(k, v)
     prob.run_model()
-    data = prob.check_partials(method="fd", form="central", step=1e-4, step_calc="rel_avg",
-                               out_stream=None)
-    worst, largest = 0.0, 0.0
-    for (of, wrt), d in data["c"].items():
-        if "J_fwd" not in d:  # not declared (ignition_x; the stations but for the lengths)
-            continue
-        # in the natural scale: relative change of the output per relative change of the input
-        # (mdot_exit does not depend on the area ratio: its partial is ~1e-10 and FD noise)
-        # (arrays: relative to their largest entry; absent species have Y = 0)
-        sc = np.abs(prob.get_val(wrt)) / np.max(np.abs(prob.get_val(of)))
-        worst = max(worst, np.max(np.abs(d["J_fwd"] - d["J_fd"]) * sc))
-        largest = max(largest, np.max(np.abs(d["J_fwd"]) * sc))
-    assert largest > 1.0  # the check has something to compare
-    assert worst < 1e-4  # measured 1.3e-5 (entry T on the pressure profile, ignition moves)
+    # Noise: the solve's relative tolerance 1e-10. Truncation at the relative step 1e-4:
+    # (1e-4 x / X)^2 / 6, below rtol 1e-4 for inputs x that move the flow on X > x / 240,
+    # the entry T included (it moves ignition along the duct).
+    assert_partials(prob, step=1e-4, step_calc="rel_avg", rtol=1e-4, noise=1e-10)

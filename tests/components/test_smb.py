@@ -43,27 +43,24 @@ def _problem(sizing=True, timoshenko=False, items=None):
     return p
 
 
-def _check(p, rtol=1e-5):
-    # step 1e-4: the eigen-solution's round-off (~1e-8 of the lowest frequencies) would swamp
-    # a smaller central difference; its truncation error is then ~1e-8
-    data = p.check_partials(method="fd", form="central", step=1e-4, step_calc="rel_avg",
-                            minimum_step=1e-6, out_stream=None)
-    for (of, wrt), d in data["smb"].items():
-        J, fd = np.asarray(d["J_fwd"]), np.asarray(d["J_fd"])
-        scale = np.max(np.abs(J))
-        if scale > 1e-10:
-            assert np.max(np.abs(J - fd)) / scale < rtol, (of, wrt)
+def _check(p, assert_partials):
+    """Step 1e-4 relative: the generalised eigen-solution (n ~ 2 N unknowns, stiffness over mass
+    conditioning ~1e5) carries ~1e-10 relative round-off (noise), which a smaller step would
+    amplify; truncation (1e-4 x / X)^2 / 6 < 1e-5 for inputs x varying the modes on X > x / 70
+    (the node spacing for x_nodes)."""
+    assert_partials(p, step=1e-4, step_calc="rel_avg", minimum_step=1e-6, rtol=1e-5,
+                    noise=1e-10)
 
 
-def test_partials_sized():
+def test_partials_sized(assert_partials):
     p = _problem()
     t = p.get_val("thickness")
     assert np.any(t > 0.31e-3), "the heavier case must size some elements above minimum gauge"
-    _check(p)
+    _check(p, assert_partials)
 
 
-def test_partials_given_thickness_and_timoshenko():
-    _check(_problem(sizing=False, timoshenko=True))
+def test_partials_given_thickness_and_timoshenko(assert_partials):
+    _check(_problem(sizing=False, timoshenko=True), assert_partials)
 
 
 def test_outputs_are_consistent():

@@ -7,7 +7,7 @@ from astpe_mdao.components.tpsopt import TPSOPT
 from astpe_mdao.thermal.sizing import Patch, TPSProblem
 
 
-def test_partials():
+def test_partials(assert_partials):
     t = np.linspace(0.0, 3000.0, 201)
     pulse = np.sin(np.pi * t / 1500.0) ** 2 * (t <= 1500.0)
     patches = [Patch("a", 0.0, 1.0, 0.5, s=np.array([0.25, 0.75])),
@@ -21,12 +21,9 @@ def test_partials():
     p.set_val("q_scale", [1.0, 0.9])
     p.run_model()
     assert np.all(p.get_val("tps_thickness") > 0.0)
-    data = p.check_partials(method="fd", form="central", step=1e-5, out_stream=None)
-    for (of, wrt), d in data["tpsopt"].items():
-        J, fd = np.asarray(d["J_fwd"]), np.asarray(d["J_fd"])
-        scale = np.max(np.abs(J))
-        if scale > 1e-10:
-            # 1e-4: the central difference of the Newton-converged (tol 1e-4 K) real solve
-            assert np.max(np.abs(J - fd)) / scale < 1e-4, (of, wrt)
+    # Step 1e-5 on q_scale ~ 1: truncation ~ 1e-10 / 6, below rtol 1e-6. Noise: the transient
+    # conduction marches 200 steps of ~20-node tridiagonal solves (~1e4 roundings, 1e4 eps / 2
+    # ~ 1e-12), and the Newton sizing converges quadratically past its 1e-4 K tolerance.
+    assert_partials(p, step=1e-5, rtol=1e-6, noise=1e-12)
     # the bondline sits at its limit whatever the heat-flux scale (size to limit)
     np.testing.assert_allclose(p.get_val("T_bond_max"), pr.bondline_limit, atol=1e-3)
