@@ -387,34 +387,34 @@ def _problem_sections(ld, raw):
     return raw, where
 
 
-def _driver_tables(ld, raw, data, where=None):
-    """Validate [driver.factors], [[driver.design_vars]] and [[driver.constraints]] (or the
-    top-level [[design_variables]] and [[constraints]]; ``where`` names their keys)."""
-    where = where or {"design_vars": "driver.design_vars", "constraints": "driver.constraints",
-                      "objective": "driver.objective"}
-    definition = studies.get(data["case"]["study"])
-    inputs, outputs = definition.inputs, definition.outputs
-    out = {"factors": {}, "design_vars": [], "constraints": []}
-    dtype = data["driver"]["type"]
+class _Names:
+    """Checks that a driver table names a study input or output of this case's model."""
 
-    missing = definition.unavailable_inputs(data)
+    def __init__(self, ld, definition, data):
+        self.ld, self.inputs, self.outputs = ld, definition.inputs, definition.outputs
+        self.missing = definition.unavailable_inputs(data)
 
-    def var_name(key, name, table, what):
+    def __call__(self, key, name, table, what):
         if not isinstance(name, str) or name not in table:
             hint = difflib.get_close_matches(name, table, n=1) if isinstance(name, str) else []
             extra = f"; did you mean '{hint[0]}'?" if hint else ""
-            raise ld.err(key, name, f"must be {what}: {', '.join(table)}{extra}")
-        if table is inputs and name in missing:
-            raise ld.err(key, name, f"is not an input of this case's model: {missing[name]}")
+            raise self.ld.err(key, name, f"must be {what}: {', '.join(table)}{extra}")
+        if table is self.inputs and name in self.missing:
+            raise self.ld.err(key, name,
+                              f"is not an input of this case's model: {self.missing[name]}")
         return name
 
+
+def _factors(ld, raw, names):
+    """[driver.factors]: study input = list of levels (scalars only)."""
+    out = {}
     factors = raw.get("factors", {})
     if not isinstance(factors, dict):
         raise ld.err("driver.factors", factors, "must be a table: variable = [values]")
     for name, levels in factors.items():
         key = f"driver.factors.{name}"
-        var_name(key, name, inputs, "a study input")
-        f = inputs[name][1]
+        names(key, name, names.inputs, "a study input")
+        f = names.inputs[name][1]
         if f.array:
             raise ld.err(
                 key,
@@ -426,53 +426,63 @@ def _driver_tables(ld, raw, data, where=None):
             raise ld.err(
                 key, levels, f"must be a list of 1 to 1000 values, each {f.describe_bounds()}"
             )
-        out["factors"][name] = [ld.scalar(f"{key}[{i}]", v, f) for i, v in enumerate(levels)]
+        out[name] = [ld.scalar(f"{key}[{i}]", v, f) for i, v in enumerate(levels)]
+    return out
 
-    for tname, table in (("design_vars", inputs), ("constraints", outputs)):
+
+def _problem_entry(ld, key, item, tname, names):
+    """One table of [[driver.design_vars]] or [[driver.constraints]], validated."""
+    if not isinstance(item, dict):
+        raise ld.err(key, item, "must be a table")
+    allowed = ("name", "lower", "upper") + (("equals",) if tname == "constraints" else ())
+    for k in item:
+        if k not in allowed:
+            hint = difflib.get_close_matches(k, allowed, n=1)
+            extra = f"; did you mean '{hint[0]}'?" if hint else ""
+            raise ld.err(
+                f"{key}.{k}", None, f"unknown key (allowed: {', '.join(allowed)}){extra}"
+            )
+    if "name" not in item:
+        raise ld.err(f"{key}.name", None, "is required")
+    if tname == "design_vars":
+        name = names(f"{key}.name", item["name"], names.inputs, "a study input")
+        f = names.inputs[name][1]
+    else:
+        name = names(f"{key}.name", item["name"], names.outputs, "a study output")
+        f = Field("quantity", "", units=names.outputs[name][0])
+    entry = {"name": name}
+    for bound in ("lower", "upper", "equals"):
+        if bound in item:
+            entry[bound] = ld.scalar(f"{key}.{bound}", item[bound], f)
+    if tname == "design_vars" and not ("lower" in entry and "upper" in entry):
+        raise ld.err(key, None, "a design variable needs both lower and upper")
+    if tname == "constraints" and not (set(entry) & {"lower", "upper", "equals"}):
+        raise ld.err(key, None, "a constraint needs lower, upper or equals")
+    if "equals" in entry and ({"lower", "upper"} & set(entry)):
+        raise ld.err(
+            f"{key}.equals", item["equals"], "cannot be combined with lower or upper"
+        )
+    if "lower" in entry and "upper" in entry and entry["lower"] >= entry["upper"]:
+        raise ld.err(f"{key}.upper", item["upper"], "must be greater than lower")
+    return entry
+
+
+def _driver_tables(ld, raw, data, where=None):
+    """Validate [driver.factors], [[driver.design_vars]] and [[driver.constraints]] (or the
+    top-level [[design_variables]] and [[constraints]]; ``where`` names their keys)."""
+    where = where or {"design_vars": "driver.design_vars", "constraints": "driver.constraints",
+                      "objective": "driver.objective"}
+    names = _Names(ld, studies.get(data["case"]["study"]), data)
+    out = {"factors": _factors(ld, raw, names), "design_vars": [], "constraints": []}
+    dtype = data["driver"]["type"]
+    for tname in ("design_vars", "constraints"):
         items = raw.get(tname, [])
         if not isinstance(items, list):
             raise ld.err(
                 where[tname], items, f"must be an array of tables ([[{where[tname]}]])"
             )
-        for i, item in enumerate(items):
-            key = f"{where[tname]}[{i}]"
-            if not isinstance(item, dict):
-                raise ld.err(key, item, "must be a table")
-            allowed = ("name", "lower", "upper") + (("equals",) if tname == "constraints" else ())
-            for k in item:
-                if k not in allowed:
-                    hint = difflib.get_close_matches(k, allowed, n=1)
-                    extra = f"; did you mean '{hint[0]}'?" if hint else ""
-                    raise ld.err(
-                        f"{key}.{k}", None, f"unknown key (allowed: {', '.join(allowed)}){extra}"
-                    )
-            if "name" not in item:
-                raise ld.err(f"{key}.name", None, "is required")
-            name = var_name(
-                f"{key}.name",
-                item["name"],
-                table,
-                "a study input" if tname == "design_vars" else "a study output",
-            )
-            if tname == "design_vars":
-                f = inputs[name][1]
-            else:
-                f = Field("quantity", "", units=outputs[name][0])
-            entry = {"name": name}
-            for bound in ("lower", "upper", "equals"):
-                if bound in item:
-                    entry[bound] = ld.scalar(f"{key}.{bound}", item[bound], f)
-            if tname == "design_vars" and not ("lower" in entry and "upper" in entry):
-                raise ld.err(key, None, "a design variable needs both lower and upper")
-            if tname == "constraints" and not (set(entry) & {"lower", "upper", "equals"}):
-                raise ld.err(key, None, "a constraint needs lower, upper or equals")
-            if "equals" in entry and ({"lower", "upper"} & set(entry)):
-                raise ld.err(
-                    f"{key}.equals", item["equals"], "cannot be combined with lower or upper"
-                )
-            if "lower" in entry and "upper" in entry and entry["lower"] >= entry["upper"]:
-                raise ld.err(f"{key}.upper", item["upper"], "must be greater than lower")
-            out[tname].append(entry)
+        out[tname] = [_problem_entry(ld, f"{where[tname]}[{i}]", item, tname, names)
+                      for i, item in enumerate(items)]
 
     if dtype == "doe" and not out["factors"]:
         raise ld.err("driver.factors", None, "driver.type = 'doe' needs at least one factor")
@@ -484,7 +494,7 @@ def _driver_tables(ld, raw, data, where=None):
                 f"driver.type = '{dtype}' needs at least one [[{where['design_vars']}]]",
             )
         obj = data["driver"]["objective"]
-        var_name(where["objective"], obj, outputs, "a study output")
+        names(where["objective"], obj, names.outputs, "a study output")
     return out
 
 

@@ -10,7 +10,7 @@ import math
 
 import openmdao.api as om
 
-from astpe_mdao.components.combustor import _SPEC_INPUTS, Combustor
+from astpe_mdao.components.combustor import SPEC_INPUTS, Combustor
 from astpe_mdao.errors import AstpeAnalysisError
 from astpe_mdao.schema import DEG, REQUIRED, Field, quantity
 from astpe_mdao.studies.base import Study, case_option, register
@@ -196,46 +196,50 @@ def _default_of(c, key):
     return COMBUSTOR_DEFAULTS[key] if c[key] is None else c[key]
 
 
-def check_combustor_ports(ld, c, species):
-    """Check the fuel ports, the pilot and the area profile of a validated [vehicle.combustor]
-    table ``c``, and fill in the defaults that depend on other keys (``area_ratio``, a study
-    input, needs a value)."""
-    key = "vehicle.combustor."
+_KEY = "vehicle.combustor."
+
+
+def _check_area_profile(ld, c):
+    """The area profile A(x) (area_x, area_ratios) or the two lengths; returns the duct length
+    and fills in the lengths' and the area ratio's defaults."""
+    key = _KEY
     area = c["area_x"] is not None
     if area != (c["area_ratios"] is not None):
         have, lack = ("area_x", "area_ratios") if area else ("area_ratios", "area_x")
         raise ld.err(key + lack, None, f"is required with {have} (the area profile A(x))")
-    if area:
-        xs, rs = c["area_x"], c["area_ratios"]
-        for k in ("constant_length", "expanding_length"):
-            if c[k] is not None:
-                raise ld.err(key + k, c[k], "cannot be combined with area_x (the area profile "
-                             "sets the duct; remove one of them)")
-        if len(rs) != len(xs):
-            raise ld.err(key + "area_ratios", rs,
-                         f"must have one item per area_x station ({len(xs)} of them)")
-        if xs[0] != 0.0:
-            raise ld.err(key + "area_x[0]", xs[0], "must be 0 (the combustor entry)")
-        for i in range(1, len(xs)):
-            if not xs[i] > xs[i - 1]:
-                raise ld.err(f"{key}area_x[{i}]", xs[i],
-                             f"must be greater than area_x[{i - 1}] = {xs[i - 1]:g} m "
-                             "(stations ascend)")
-        if rs[0] != 1.0:
-            raise ld.err(key + "area_ratios[0]", rs[0], "must be 1 (A/A_entry at the entry)")
-        if not rs[-1] > 1.0:
-            raise ld.err(f"{key}area_ratios[{len(rs) - 1}]", rs[-1],
-                         "must be > 1 (area_ratio scales the expansion ratio_last - 1)")
-        length = xs[-1]
-        if c["area_ratio"] is None:
-            c["area_ratio"] = rs[-1]
-    else:
+    if not area:
         for k in ("constant_length", "expanding_length"):
             c[k] = _default_of(c, k)
-        length = c["constant_length"] + c["expanding_length"]
-    c["area_ratio"] = _default_of(c, "area_ratio")
-    inside = (f"must lie inside the duct (0 <= x < {length:g} m, the "
-              + ("last area_x station)" if area else "constant_length + expanding_length)"))
+        c["area_ratio"] = _default_of(c, "area_ratio")
+        return c["constant_length"] + c["expanding_length"]
+    xs, rs = c["area_x"], c["area_ratios"]
+    for k in ("constant_length", "expanding_length"):
+        if c[k] is not None:
+            raise ld.err(key + k, c[k], "cannot be combined with area_x (the area profile "
+                         "sets the duct; remove one of them)")
+    if len(rs) != len(xs):
+        raise ld.err(key + "area_ratios", rs,
+                     f"must have one item per area_x station ({len(xs)} of them)")
+    if xs[0] != 0.0:
+        raise ld.err(key + "area_x[0]", xs[0], "must be 0 (the combustor entry)")
+    for i in range(1, len(xs)):
+        if not xs[i] > xs[i - 1]:
+            raise ld.err(f"{key}area_x[{i}]", xs[i],
+                         f"must be greater than area_x[{i - 1}] = {xs[i - 1]:g} m "
+                         "(stations ascend)")
+    if rs[0] != 1.0:
+        raise ld.err(key + "area_ratios[0]", rs[0], "must be 1 (A/A_entry at the entry)")
+    if not rs[-1] > 1.0:
+        raise ld.err(f"{key}area_ratios[{len(rs) - 1}]", rs[-1],
+                     "must be > 1 (area_ratio scales the expansion ratio_last - 1)")
+    if c["area_ratio"] is None:
+        c["area_ratio"] = rs[-1]
+    return xs[-1]
+
+
+def _check_ports(ld, c, inside, length):
+    """The fuel ports (port_x and its per-port lists) or the one injector."""
+    key = _KEY
     ports = c["port_x"] is not None
     for k in ("port_share", "port_temperature", "port_speed", "port_angle",
               "port_mixing_length"):
@@ -246,23 +250,28 @@ def check_combustor_ports(ld, c, species):
         if len(c[k]) != len(c["port_x"]):
             raise ld.err(key + k, c[k],
                          f"must have one item per port_x station ({len(c['port_x'])} of them)")
-    if ports:
-        if c["injector_x"] is not None:
-            raise ld.err(key + "injector_x", c["injector_x"],
-                         "cannot be combined with port_x (use port_x alone)")
-        for i, x in enumerate(c["port_x"]):
-            if not x < length:
-                raise ld.err(f"{key}port_x[{i}]", x, inside)
-        if c["port_share"] is not None:
-            total = math.fsum(c["port_share"])
-            if not abs(total - 1.0) <= 1e-6:
-                raise ld.err(key + "port_share", c["port_share"],
-                             f"the shares of the fuel mass flow must sum to 1 (to 1e-6), not "
-                             f"{total:.9g}")
-    else:
+    if not ports:
         c["injector_x"] = _default_of(c, "injector_x")
         if not c["injector_x"] < length:
             raise ld.err(key + "injector_x", c["injector_x"], inside)
+        return
+    if c["injector_x"] is not None:
+        raise ld.err(key + "injector_x", c["injector_x"],
+                     "cannot be combined with port_x (use port_x alone)")
+    for i, x in enumerate(c["port_x"]):
+        if not x < length:
+            raise ld.err(f"{key}port_x[{i}]", x, inside)
+    if c["port_share"] is not None:
+        total = math.fsum(c["port_share"])
+        if not abs(total - 1.0) <= 1e-6:
+            raise ld.err(key + "port_share", c["port_share"],
+                         f"the shares of the fuel mass flow must sum to 1 (to 1e-6), not "
+                         f"{total:.9g}")
+
+
+def _check_pilot(ld, c, species, inside, length):
+    """The pilot: its keys need pilot_species, a species of the mechanism other than the fuel."""
+    key = _KEY
     pilot_keys = ("pilot_fraction", "pilot_x", "pilot_temperature", "pilot_speed",
                   "pilot_angle", "pilot_mixing_length")
     if c["pilot_species"] is None:
@@ -287,6 +296,18 @@ def check_combustor_ports(ld, c, species):
                      + COMBUSTOR_SECTION["pilot_fraction"].describe_bounds())
     if c["pilot_x"] is not None and not c["pilot_x"] < length:
         raise ld.err(key + "pilot_x", c["pilot_x"], inside)
+
+
+def check_combustor_ports(ld, c, species):
+    """Check the fuel ports, the pilot and the area profile of a validated [vehicle.combustor]
+    table ``c``, and fill in the defaults that depend on other keys (``area_ratio``, a study
+    input, needs a value)."""
+    length = _check_area_profile(ld, c)
+    inside = (f"must lie inside the duct (0 <= x < {length:g} m, the "
+              + ("last area_x station)" if c["area_x"] is not None
+                 else "constant_length + expanding_length)"))
+    _check_ports(ld, c, inside, length)
+    _check_pilot(ld, c, species, inside, length)
 
 
 def mechanism_species(ld, section, c):
@@ -323,10 +344,10 @@ class CombustorGroup(om.Group):
         spec = combustor_spec(case.data["vehicle"])
         design = om.IndepVarComp()
         units = {"p_in": "Pa", "T_in": "K", "mixing_length": "m"}
-        units.update({k: u for k, (u, _) in _SPEC_INPUTS.items()})
+        units.update({k: u for k, (u, _) in SPEC_INPUTS.items()})
         comb = Combustor(spec=spec, n_out=c.n_out, rtol=c.rtol)
         for name, (key, field) in COMBUSTOR_INPUTS.items():
-            if name in _SPEC_INPUTS and not comb.has_spec_input(name):
+            if name in SPEC_INPUTS and not comb.has_spec_input(name):
                 continue  # e.g. the lengths of a combustor with an area profile
             value = getattr(c, key.rsplit(".", 1)[1])
             design.add_output(name, value, units=units.get(name, "unitless"), desc=field.doc)
