@@ -44,6 +44,26 @@ def _exact_freq(n, L=L, EI=EI0, m=M0):
     return _exact_roots(n) ** 2 * np.sqrt(EI / (m * L**4)) / (2 * np.pi)
 
 
+# Round-off of the dense generalised eigensolver. scipy.linalg.eigh reduces K phi = lam M phi to
+# the standard problem L^-1 K L^-T (M = L L^T), whose norm is lam_max; a backward-stable solver
+# perturbs it by ~ p eps lam_max, so |d lam_k| <= p eps lam_max and the angle of phi_k moves by
+# <= p eps lam_max / gap_k (Parlett, *The Symmetric Eigenvalue Problem*, 1998, thms. 4.6.1 and
+# 11.7.1; Golub and Van Loan, *Matrix Computations*, 4th ed., sec. 8.7). p is a modest growth
+# factor of the reduction; P_EIG = 10 covers it (the observed constant is below 1 on the Haswell,
+# Sandybridge and Prescott OpenBLAS kernels). The rounding order, and so the result within this
+# bound, changes with the BLAS kernel and thread count.
+P_EIG = 10.0
+EPS = np.finfo(float).eps
+
+
+def _eig_roundoff(x, EI, m, **kw):
+    """``P_EIG eps lam_max`` of the assembled pencil: the absolute round-off of each eigenvalue."""
+    K, M = beam.assemble(x, EI, m, **kw)
+    n = K.shape[0]
+    lam_max = scipy.linalg.eigh(K, M, eigvals_only=True, subset_by_index=(n - 1, n - 1))[0]
+    return P_EIG * EPS * lam_max
+
+
 def _exact_shape(bl, x, L=L):
     b = bl / L
     s = (np.cosh(bl) - np.cos(bl)) / (np.sinh(bl) - np.sin(bl))
@@ -150,8 +170,11 @@ def test_rigid_body_modes_and_mass_properties():
     # full spectrum: exactly two (numerically) zero eigenvalues, the first elastic one matches
     K, M = beam.assemble(x, EI0, M0)
     lam = scipy.linalg.eigh(K, M, eigvals_only=True)
+    # the rigid pair: |lam| <= P_EIG eps lam_max (~4e-9 lam_2 here); 1e-6 lam_2 is the module's test
     assert np.all(np.abs(lam[:2]) < 1e-6 * lam[2])
-    assert np.isclose(np.sqrt(lam[2]), md.omega[0], rtol=1e-8)
+    # two solver paths (full spectrum and subset): each lam within eps lam_max, omega half of it
+    rtol = _eig_roundoff(x, EI0, M0) / lam[2]
+    assert np.isclose(np.sqrt(lam[2]), md.omega[0], rtol=rtol, atol=0)
     # elastic modes carry no net momentum or angular momentum
     R = beam.rigid_body_vectors(x)
     phi = np.zeros((2 * x.size, 3))
@@ -183,7 +206,11 @@ def test_midspan_point_mass_leaves_antisymmetric_modes():
     x = np.linspace(0.0, L, 41)
     base = beam.free_free_modes(x, EI0, M0, 4)
     md = beam.free_free_modes(x, EI0, M0, 4, point_masses=[(L / 2, 300.0, 0.0)])
-    assert np.allclose(md.freq[[1, 3]], base.freq[[1, 3]], rtol=1e-10, atol=0)
+    # exact in exact arithmetic; two solves, each omega_k to (eps lam_max / lam_k) / 2 relative
+    d_lam = max(_eig_roundoff(x, EI0, M0), _eig_roundoff(x, EI0, M0, point_masses=[(L / 2, 300.0)]))
+    # 2e-8 and 2e-9 here; a mass 1 cm off-centre moves them by 1e-5
+    rtol = d_lam / base.omega[[1, 3]] ** 2
+    assert np.all(np.abs(md.freq[[1, 3]] - base.freq[[1, 3]]) <= rtol * base.freq[[1, 3]])
     assert np.all(md.freq[[0, 2]] < base.freq[[0, 2]] * (1 - 1e-3))
     # the same point mass inside an element (no node at L/2, consistent Hermite distribution):
     # the same frequencies up to the discretisation (the kink at the mass lies inside an element)
@@ -224,8 +251,17 @@ def test_timoshenko_limits_to_euler_bernoulli():
     x = np.linspace(0.0, L, 41)
     eb = beam.free_free_modes(x, EI0, M0, 4)
     tk = beam.free_free_modes(x, EI0, M0, 4, shear_stiffness=1e12 * EI0, rotary_inertia=0.0)
-    assert np.allclose(tk.freq, eb.freq, rtol=1e-10)
-    assert np.allclose(tk.shape, eb.shape, atol=1e-9)
+    # the residual shear parameter Phi = 12 EI / (kGA l^2) ~ 2e-10 changes K by O(Phi); on top,
+    # two eigen solves, each omega_k within (eps lam_max / lam_k) / 2 and each max-normalised
+    # shape within eps lam_max / gap_k (gap to the neighbouring eigenvalue, the rigid pair at 0)
+    phi_sh = 12.0 / (1e12 * np.diff(x)[0] ** 2)
+    d_lam = _eig_roundoff(x, EI0, M0, shear_stiffness=1e12 * EI0)
+    lam = eb.omega**2
+    rtol = phi_sh + d_lam / lam  # 4e-8 for the first mode, 2e-9 for the fourth
+    assert np.all(np.abs(tk.freq - eb.freq) <= rtol * eb.freq), (tk.freq - eb.freq) / eb.freq
+    gap = np.minimum(np.diff(np.r_[0.0, lam]), np.diff(np.r_[lam, np.inf]))
+    atol = phi_sh + 2 * d_lam / gap
+    assert np.all(np.max(np.abs(tk.shape - eb.shape), axis=1) <= atol)
 
 
 def test_timoshenko_thick_beam_against_frequency_equation():
@@ -355,6 +391,34 @@ def _outputs(md):
     )
 
 
+def _output_scales(md):
+    """Magnitude of each entry of :func:`_outputs`: its round-off is relative to these."""
+    n = md.freq.size
+    return np.concatenate(
+        [
+            np.abs(md.freq),
+            np.abs(md.gen_mass),
+            np.ones(n),  # shapes are max-normalised
+            np.max(np.abs(md.slope), axis=1),
+            np.ones(n),
+            np.max(np.abs(md.shape_mass_normalised), axis=1),
+            np.abs([md.I_yy, md.x_cg, md.mass]),
+        ]
+    )
+
+
+def _fd_tolerance(cs, md, d_rel, d):
+    """Bound on ``|cs - fd|`` for :func:`_fd` with step ``d``.
+
+    Truncation: ``d^4 f^(5) / 30``, ~1e-13 |f'| for a relative step of 1e-3 on outputs analytic on
+    the scale of the parameter; 1e-8 |cs| allows for it. Round-off: each evaluation of ``f``
+    carries ``d_rel`` of its scale (the eigen round-off ``P_EIG eps lam_max / lam_1``: relative
+    error of the lowest eigenvalue and, the gaps being >= lam_1, the angle of every shape), which
+    the stencil's weights (8 + 8 + 1 + 1) / 12 amplify by 1.5 / d.
+    """
+    return 1e-8 * np.abs(cs) + 1.5 * d_rel * _output_scales(md) / d
+
+
 X_D = np.linspace(0.0, L, 11)
 EI_D = EI0 * np.linspace(1.5, 0.6, 10)
 M_D = M0 * np.linspace(0.8, 1.3, 10)
@@ -362,6 +426,11 @@ M_D = M0 * np.linspace(0.8, 1.3, 10)
 
 def _model(EI=EI_D, m=M_D, pm=80.0, xp=6.3):
     return _outputs(beam.free_free_modes(X_D, EI, m, 4, point_masses=[(xp, pm, 5.0)]))
+
+
+def _model_lam1():
+    """Lowest elastic eigenvalue of the derivative test's beam."""
+    return beam.free_free_modes(X_D, EI_D, M_D, 1, point_masses=[(6.3, 80.0, 5.0)]).omega[0] ** 2
 
 
 def _element(arr, e):
@@ -384,11 +453,21 @@ def _element(arr, e):
 )
 def test_complex_step_matches_finite_differences(name, fn, p0):
     cs = [np.imag(fn(p0 + 1j * h)) / h for h in (1e-10, 1e-20, 1e-30)]
-    assert np.allclose(cs[0], cs[2], rtol=1e-10, atol=1e-14 * np.max(np.abs(cs[2])))
-    assert np.allclose(cs[1], cs[2], rtol=1e-13, atol=1e-14 * np.max(np.abs(cs[2])))
-    fd = _fd(lambda v: fn(v), p0)
-    scale = np.abs(cs[2]) + 1e-6 * np.abs(fn(p0))  # entries with ~zero derivative: absolute
-    assert np.all(np.abs(cs[2] - fd) <= 1e-6 * scale), (name, np.max(np.abs(cs[2] - fd) / scale))
+    # the step's own error is O((h / p0)^2) < 1e-20; what differs is the rounding of the imaginary
+    # parts at the three scales: eps times the amplification of the Nelson solve, <= the
+    # eigenvalue round-off ratio below (~1.6e-10 here)
+    d_rel = _eig_roundoff(X_D, EI_D, M_D, point_masses=[(6.3, 80.0, 5.0)]) / _model_lam1()
+    assert np.allclose(cs[0], cs[2], rtol=d_rel, atol=1e-14 * np.max(np.abs(cs[2])))
+    assert np.allclose(cs[1], cs[2], rtol=d_rel, atol=1e-14 * np.max(np.abs(cs[2])))
+    rel = 1e-3
+    fd = _fd(lambda v: fn(v), p0, rel)
+    md = beam.free_free_modes(X_D, EI_D, M_D, 4, point_masses=[(6.3, 80.0, 5.0)])
+    tol = _fd_tolerance(cs[2], md, d_rel, rel * p0)
+    assert np.all(np.abs(cs[2] - fd) <= tol), (name, np.max(np.abs(cs[2] - fd) / tol))
+    # the bound still resolves the derivative: relative to |cs| it is <= 1e-3 where |cs| is not
+    # negligible, so a wrong sign or a dropped term fails
+    big = np.abs(cs[2]) > 1e-3 * _output_scales(md) / p0
+    assert np.all(tol[big] < 1e-3 * np.abs(cs[2][big]))
 
 
 def test_complex_step_timoshenko_and_nodes():
@@ -402,8 +481,13 @@ def test_complex_step_timoshenko_and_nodes():
 
     cs = np.imag(f(1.0 + 1e-30j)) / 1e-30
     fd = _fd(f, 1.0)
-    scale = np.abs(cs) + 1e-6 * np.abs(f(1.0))
-    assert np.all(np.abs(cs - fd) <= 1e-6 * scale)
+    kw = dict(rotary_inertia=rho_i, shear_stiffness=kga)
+    md = beam.free_free_modes(X_D, EI_D, M_D, 4, **kw)
+    d_rel = _eig_roundoff(X_D, EI_D, M_D, **kw) / md.omega[0] ** 2
+    tol = _fd_tolerance(cs, md, d_rel, 1e-3)
+    assert np.all(np.abs(cs - fd) <= tol), np.max(np.abs(cs - fd) / tol)
+    big = np.abs(cs) > 1e-3 * _output_scales(md)
+    assert np.all(tol[big] < 1e-3 * np.abs(cs[big]))
 
 
 def test_generalized_eigh_sensitivities_random_pair():
