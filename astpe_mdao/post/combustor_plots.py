@@ -2,10 +2,16 @@
 
 import numpy as np
 
-from astpe_mdao.post.plots import _plt
+from astpe_mdao.post.style import legend_right, save
+from astpe_mdao.post.style import plt as _plt
 
 
 def combustor_profiles(case, values, path):
+    """Write :func:`combustor_profiles_figure` to ``path``; return ``path``."""
+    return save(combustor_profiles_figure(case, values), path)
+
+
+def combustor_profiles_figure(case, values):
     """Re-solve the combustor at the run's final inputs and plot its profiles."""
     from astpe_mdao.case import INPUTS, combustor_spec
     from astpe_mdao.chemistry.mechanism import load_mechanism
@@ -31,24 +37,22 @@ def combustor_profiles(case, values, path):
     names = load_mechanism(spec.mechanism).species_names
     plt = _plt()
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
-    a1.plot(r.x, r.mach, "C0-", label="frozen Mach number")
-    a1.set_ylabel("M")
+    a1.plot(r.x, r.mach, "C0-", label="frozen Mach number (left)")
+    a1.set_ylabel("frozen Mach number [-]")
     b1 = a1.twinx()
-    b1.plot(r.x, r.p / 1e5, "C3-", label="pressure")
-    b1.set_ylabel("p, bar")
-    lines = a1.get_lines() + b1.get_lines()
-    a1.legend(lines, [ln.get_label() for ln in lines], fontsize=8, loc="upper right")
-    a2.plot(r.x, r.T, "k-", label="T")
-    a2.set_ylabel("T, K")
+    b1.plot(r.x, r.p / 1e5, "C3-", label="pressure (right)")
+    b1.set_ylabel("pressure [bar]")
+    legend_right(a1, a1.get_lines() + b1.get_lines(), gap=62.0)
+    a2.plot(r.x, r.T, "k-", label="temperature (left)")
+    a2.set_ylabel("static temperature [K]")
     b2 = a2.twinx()
     big = np.argsort(np.max(r.Y, axis=1))[::-1]
     shown = [k for k in big if names[k] not in ("N2", "AR")][:6]
-    for k in shown:
-        b2.plot(r.x, r.Y[k], "--", lw=1.2, label=names[k])
-    b2.set_ylabel("mass fraction")
-    lines = a2.get_lines() + b2.get_lines()
-    a2.legend(lines, [ln.get_label() for ln in lines], fontsize=8, loc="center right")
-    a2.set_xlabel("x from the combustor entry, m")
+    for j, k in enumerate(shown):
+        b2.plot(r.x, r.Y[k], "--", lw=1.2, color=f"C{j}", label=f"{names[k]} (right)")
+    b2.set_ylabel("mass fraction [-]")
+    legend_right(a2, a2.get_lines() + b2.get_lines(), gap=62.0)
+    a2.set_xlabel("x from the combustor entry [m]")
     # the duct's interior stations (throat, expansion breaks), each injectant's mixing region
     stations = spec.duct(v["area_ratio"]).x[1:-1]
     regions = [(pt.x, v["mixing_length"] if pt.mixing_length is None else pt.mixing_length)
@@ -63,12 +67,13 @@ def combustor_profiles(case, values, path):
         for x0, lm in regions:
             ax.axvspan(x0, x0 + lm, color="0.5", alpha=0.12, lw=0)
         if r.ignition_x is not None:
-            ax.axvline(r.ignition_x, color="C1", lw=0.8)
+            ax.axvline(r.ignition_x, color="0.2", lw=0.9, ls="-.")
+        ax.grid(True, alpha=0.3)
     fig.suptitle(
         f"{case.name}: {r.status}, combustion efficiency {r.combustion_efficiency:.3f}, "
-        f"phi = {v['phi']:g}\n(grey: mixing regions; dotted: duct stations; orange: ignition)",
+        f"phi = {v['phi']:g}\n(grey bands: mixing regions; dotted: duct stations; dash-dot: "
+        f"ignition; mass fractions: the six largest, N2 and Ar not shown)",
         fontsize=9,
     )
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    return fig

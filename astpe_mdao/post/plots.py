@@ -41,8 +41,16 @@ def _design(case, values):
 
 
 def inlet_flowpath(case, values, path):
+    """Write :func:`inlet_flowpath_figure` to ``path``; return ``path``."""
+    from astpe_mdao.post.style import save
+
+    return save(inlet_flowpath_figure(case, values), path)
+
+
+def inlet_flowpath_figure(case, values):
     """Ramp surfaces, cowl, and the ramp shocks at the flight condition (body frame)."""
     from astpe_mdao.gasdynamics import oblique_shock
+    from astpe_mdao.post.style import legend_below
 
     plt = _plt()
     inl = case.vehicle.inlet
@@ -76,22 +84,29 @@ def inlet_flowpath(case, values, path):
         m = s.mach2
     if abs(mach - d["design_mach"]) < 1e-9 and abs(alpha) < 1e-12:
         ax.plot([xl, xs], [yl, ys], "b--", lw=1, label="cowl shock")
-    ax.plot([xl], [yl], "ko")
+    ax.plot([xl], [yl], "ko", label="cowl lip")
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_title(
         f"{case.name}: flowpath at M = {mach:g}, alpha = {np.degrees(alpha):g} deg "
-        f"(design M = {float(d['design_mach']):g})"
+        f"(design M = {float(d['design_mach']):g})",
+        fontsize=10,
     )
-    ax.legend(fontsize=8, loc="lower right")
     ax.grid(True, alpha=0.3)
+    legend_below(ax, ncol=5)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    return fig
 
 
 def inlet_off_design(case, values, path):
+    """Write :func:`inlet_off_design_figure` to ``path``; return ``path``."""
+    from astpe_mdao.post.style import save
+
+    return save(inlet_off_design_figure(case, values), path)
+
+
+def inlet_off_design_figure(case, values):
     """Mass capture, recovery, kinetic-energy efficiency and throat Mach number against Mach.
 
     The sweep re-evaluates the physics (no recording) at the case altitude and angle of attack;
@@ -127,37 +142,36 @@ def inlet_off_design(case, values, path):
     if not rows:
         raise AstpeAnalysisError("off-design sweep: the inlet failed at every Mach number")
     r = np.real(np.array(rows))
-    fig, axes = plt.subplots(2, 2, figsize=(9, 6), sharex=True)
+    fig, axes = plt.subplots(2, 2, figsize=(9, 6.5), sharex=True, layout="constrained")
     spec = [
-        ("mass capture A0/Ac", r[:, 1]),
-        ("p0 recovery (cowl plane)", r[:, 2]),
-        ("kinetic-energy efficiency", None),
-        ("isolator-entrance Mach", r[:, 5]),
+        ("mass capture A0/Ac [-]", r[:, 1]),
+        ("p0 recovery, cowl plane [-]", r[:, 2]),
+        ("kinetic-energy efficiency [-]", None),
+        ("isolator-entrance Mach number [-]", r[:, 5]),
     ]
-    for ax, (label, y) in zip(axes.flat, spec, strict=True):
+    for i, (ax, (label, y)) in enumerate(zip(axes.flat, spec, strict=True)):
         if y is None:
-            ax.plot(r[:, 0], r[:, 3], "-", label="cowl plane")
-            ax.plot(r[:, 0], r[:, 4], "--", label="isolator entrance")
-            ax.legend(fontsize=8)
+            ax.plot(r[:, 0], r[:, 3], "k-", label="kinetic-energy efficiency, cowl plane")
+            ax.plot(r[:, 0], r[:, 4], "k--", label="kinetic-energy efficiency, isolator entrance")
         else:
-            ax.plot(r[:, 0], y, "-")
-        ax.axvline(dm, color="0.5", lw=0.8, ls=":", label="design Mach")
-        ax.axvline(float(d["mach"]), color="r", lw=0.8, ls=":", label="flight Mach")
-        if label.startswith("mass capture"):
-            ax.legend(fontsize=8)
+            ax.plot(r[:, 0], y, "C0-")
+        ax.axvline(dm, color="0.5", lw=0.8, ls=":", label="design Mach number" if i == 0 else None)
+        ax.axvline(m_flight, color="r", lw=0.8, ls=":", label="flight Mach number" if i == 0
+                   else None)
         ax.set_ylabel(label)
         ax.grid(True, alpha=0.3)
     for ax in axes[1]:
-        ax.set_xlabel("freestream Mach number")
+        ax.set_xlabel("freestream Mach number [-]")
+    handles = axes[0, 0].get_lines()[1:] + axes[1, 0].get_lines()[:2]
+    fig.legend(handles, [h.get_label() for h in handles], loc="outside lower center", ncol=2,
+               fontsize=8, frameon=False)
     note = f" ({failed} of {len(machs)} points outside the model)" if failed else ""
     fig.suptitle(
         f"{case.name}: off design at {case.flight.altitude / 1e3:g} km, alpha = "
         f"{np.degrees(float(d['alpha'])):g} deg{note}",
         fontsize=10,
     )
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    return fig
 
 
 def write_plots(case, db_path, plots_dir, values, extra=None):

@@ -37,98 +37,233 @@ def driver_cases(reader):
     return cases, ok
 
 
+ROUND_OFF = 1e-9
+"""A DOE response whose range over the cases is at most ``ROUND_OFF`` times the largest magnitude
+of the responses in its unit varies at round-off level only (e.g. a force increment against a
+reference that the factors do not change) and is not plotted."""
+
+_UNIT_TEXT = {None: "-", "": "-", "unitless": "-", "degK": "K", "degC": "C"}
+
+
+def _display(values, unit):
+    """Values and unit as plotted: angles in degrees, OpenMDAO unit names as written in text
+    (``unitless`` as ``-``, ``degK`` as ``K``, ``N*m`` as ``N m``)."""
+    values = np.asarray(values, dtype=float)
+    if unit == "rad":
+        return np.degrees(values), "deg"
+    return values, _UNIT_TEXT.get(unit, str(unit).replace("*", " "))
+
+
+MAX_PANELS = 15
+"""Most responses drawn in the DOE figure (the further ones are named in its title)."""
+
+
+def _level_text(name, value, unit):
+    v, u = _display(value, unit)
+    return f"{name} = {float(v):.4g}" + ("" if u == "-" else f" {u}")
+
+
+def is_round_off(y, scale=0.0, rel=ROUND_OFF):
+    """Whether the variation of ``y`` is at round-off level: its range at most ``rel`` times
+    the larger of its own largest magnitude and ``scale`` (the largest magnitude of the other
+    responses in the same unit, so that noise about zero is recognised too)."""
+    y = np.asarray(y, dtype=float)
+    ref = max(float(np.max(np.abs(y))), float(scale), np.finfo(float).tiny)
+    return bool(np.ptp(y) <= rel * ref)
+
+
+def doe_figure(reader):
+    """DOE responses against the first factor, one series per level of the second.
+
+    Every scalar output that varies is plotted (at most :data:`MAX_PANELS`); further factors
+    are held at their middle level; outputs whose variation is at round-off level
+    (:func:`is_round_off`) are named in the title instead of plotted, outputs that do not vary at
+    all are counted.
+
+    Returns
+    -------
+    (Figure, list of str)
+        The figure and the names of the responses left out as varying at round-off level only;
+        ``(None, [])`` when the database holds no driver cases.
+    """
+    import textwrap
+
+    from astpe_mdao.post.style import plt as _plt
+
+    plt = _plt()
+    cases, ok = driver_cases(reader)
+    if not cases:
+        return None, []
+    first = cases[0]
+    units = variable_table(first)
+    dvs = list(first.get_design_vars(scaled=False))
+    prom = reader.problem_metadata["abs2prom"]["output"]
+
+    def pname(n):
+        return prom.get(n, n)
+
+    def unit(n):
+        return units.get(pname(n), units.get(n))
+
+    factor = dvs[0]
+    other = dvs[1] if len(dvs) > 1 else None
+
+    def col(name):
+        return np.array([np.asarray(c.get_val(name)).reshape(-1)[0] for c in cases])
+
+    held, notes = np.ones(len(cases), dtype=bool), []
+    for extra in dvs[2:]:
+        z = col(extra)
+        levels = np.unique(z)
+        lev = levels[len(levels) // 2]
+        held &= z == lev
+        notes.append(f"{_level_text(pname(extra), lev, unit(extra))} (of {len(levels)} levels)")
+
+    x, xunit = _display(col(factor), unit(factor))
+    data = {}
+    for n in units:
+        if n in dvs or n in (pname(v) for v in dvs) or np.size(first.get_val(n)) != 1:
+            continue
+        y = col(n)[ok & held]  # as plotted: further factors at their middle level
+        if y.size:
+            data[n] = y
+    scale = {}
+    for n, y in data.items():
+        u = units.get(n)
+        scale[u] = max(scale.get(u, 0.0), float(np.max(np.abs(y))))
+    names, noise, fixed = [], [], []
+    for n, y in data.items():
+        if np.ptp(y) == 0.0:
+            fixed.append(n)
+        elif is_round_off(y, scale[units.get(n)]):
+            noise.append(n)
+        else:
+            names.append(n)
+    nplot = min(len(names), MAX_PANELS)
+    ncol = 3
+    nrow = max(1, int(np.ceil(nplot / ncol)))
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 3.0 * nrow + 1.0), squeeze=False,
+                             layout="constrained")
+    groups = [(None, ok & held)]
+    if other is not None:
+        z = col(other)
+        groups = [(lev, ok & held & (z == lev)) for lev in np.unique(z)]
+    for ax, name in zip(axes.flat, names[:nplot], strict=False):
+        y, yunit = _display(col(name), units.get(name))
+        for lev, mask in groups:
+            order = np.argsort(x[mask])
+            label = None if lev is None else _level_text(pname(other), lev, unit(other))
+            ax.plot(x[mask][order], y[mask][order], "o-", ms=3, lw=1, label=label)
+        ax.set_xlabel(f"{pname(factor)} [{xunit}]")
+        ax.set_ylabel(f"{name} [{yunit}]")
+        ax.grid(True, alpha=0.3)
+    for ax in list(axes.flat)[nplot:]:
+        ax.set_visible(False)
+    foot = []
+    if other is not None and nplot:
+        handles = axes.flat[0].get_lines()
+        fig.legend(handles, [h.get_label() for h in handles], loc="outside lower center",
+                   ncol=min(len(handles), 6), fontsize=8, frameon=False)
+    if len(names) > nplot:
+        foot.append(f"{len(names) - nplot} further responses not shown: "
+                    + ", ".join(names[nplot:]))
+    if noise:
+        foot.append(", ".join(noise) + " vary at round-off level only (range <= "
+                    f"{ROUND_OFF:g} x the largest |value| in their unit): not plotted")
+    if fixed:
+        foot.append(f"{len(fixed)} further outputs are the same in every case shown")
+    held_txt = ("; shown at " + ", ".join(notes)) if notes else ""
+    title = f"DOE: {ok.sum()} of {len(cases)} cases succeeded{held_txt}"
+    if foot:
+        title += "\n" + "\n".join(textwrap.fill(t, 150) for t in foot)
+    fig.suptitle(title, fontsize=9)
+    return fig, noise
+
+
+def history_figure(reader, group):
+    """Driver iteration history, one panel per variable: ``group`` is ``"design_variables"`` or
+    ``"responses"`` (objectives, then constraints with their bounds drawn).
+
+    Angles are shown in degrees; every panel has its own y axis in the variable's unit.
+    """
+    from astpe_mdao.post.style import legend_below
+    from astpe_mdao.post.style import plt as _plt
+
+    plt = _plt()
+    cases, _ = driver_cases(reader)
+    if not cases:
+        return None
+    first = cases[0]
+    units = variable_table(first)
+    prom = reader.problem_metadata["abs2prom"]["output"]
+    meta = reader.problem_metadata.get("variables", {})
+    objectives = list(first.get_objectives(scaled=False))
+    constraints = list(first.get_constraints(scaled=False))
+    if group == "design_variables":
+        names = [(n, "design variable") for n in first.get_design_vars(scaled=False)]
+    else:
+        names = [(n, "objective") for n in objectives] + [(n, "constraint") for n in constraints]
+    if not names:
+        return None
+    ncol = min(3, len(names))
+    nrow = int(np.ceil(len(names) / ncol))
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4.3 * ncol, 3.3 * nrow), squeeze=False)
+    it = np.arange(len(cases))
+    for ax, (name, kind) in zip(axes.flat, names, strict=False):
+        pn = prom.get(name, name)
+        unit = units.get(pn, units.get(name))
+        y = np.array([np.asarray(c.get_val(name)).reshape(-1) for c in cases])
+        y, shown_unit = _display(y, unit)
+        for j in range(y.shape[1]):
+            label = f"{pn}[{j}]" if y.shape[1] > 1 else None
+            ax.plot(it, y[:, j], "o-", ms=3, color=f"C{j % 10}", label=label)
+        m = meta.get(name, meta.get(pn, {}))
+        bounds = []
+        if kind == "constraint":
+            for key, ls in (("lower", "--"), ("upper", "-."), ("equals", ":")):
+                b = m.get(key)
+                if b is None or np.all(np.abs(np.asarray(b, dtype=float)) >= 1e29):
+                    continue  # OpenMDAO's +-1e30: no bound
+                bv, _ = _display(np.ravel(b)[0], unit)
+                ax.axhline(float(bv), color="r", lw=1, ls=ls, label=f"{key} bound")
+                bounds.append(f"{key} {float(bv):.4g}")
+        ax.set_title(f"{kind}: {pn}" + (f" ({', '.join(bounds)})" if bounds else ""),
+                     fontsize=9)
+        ax.set_xlabel("driver iteration [-]")
+        ax.set_ylabel(f"{pn} [{shown_unit}]")
+        ax.grid(True, alpha=0.3)
+        if ax.get_legend_handles_labels()[0]:
+            legend_below(ax, ncol=3)
+    for ax in list(axes.flat)[len(names):]:
+        ax.set_visible(False)
+    fig.suptitle(f"driver history: {group.replace('_', ' ')} ({len(cases)} iterations)",
+                 fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
 def history_plots(reader, plots_dir):
     """Plot driver iteration histories (optimisation) or responses against factors (DOE).
 
     Returns the list of files written (empty when the database holds no driver cases).
     """
-    import matplotlib
+    from astpe_mdao.post.style import save
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    cases, ok = driver_cases(reader)
+    cases, _ = driver_cases(reader)
     if not cases:
         return []
     plots_dir = Path(plots_dir)
     plots_dir.mkdir(parents=True, exist_ok=True)
     first = cases[0]
-    units = variable_table(first)
-    dvs = list(first.get_design_vars(scaled=False))
     responses = list(first.get_objectives(scaled=False)) + list(first.get_constraints(scaled=False))
+    if not responses:  # a DOE
+        fig, _ = doe_figure(reader)
+        return [save(fig, plots_dir / "doe_responses.png")]
     written = []
-    prom = reader.problem_metadata["abs2prom"]["output"]
-    is_doe = len(responses) == 0
-    if is_doe:
-        # DOE: every scalar output that varies, against the first factor, one series per level
-        # of the second factor (if any); further factors are held at their middle level.
-        factor = dvs[0]
-        other = dvs[1] if len(dvs) > 1 else None
-
-        def col(name):
-            return np.array([np.asarray(c.get_val(name)).reshape(-1)[0] for c in cases])
-
-        held, notes = np.ones(len(cases), dtype=bool), []
-        for extra in dvs[2:]:
-            z = col(extra)
-            levels = np.unique(z)
-            lev = levels[len(levels) // 2]
-            held &= z == lev
-            notes.append(f"{prom.get(extra, extra)} = {lev:.4g} (of {len(levels)} levels)")
-
-        x = col(factor)
-        names = []
-        for n in units:
-            if n in dvs or np.size(first.get_val(n)) != 1:
-                continue
-            y = col(n)[ok]
-            if y.size and np.ptp(y) > 1e-12 * max(1.0, np.max(np.abs(y))):
-                names.append(n)
-        nplot = min(len(names), 12)
-        ncol = 3
-        nrow = max(1, int(np.ceil(nplot / ncol)))
-        fig, axes = plt.subplots(nrow, ncol, figsize=(4 * ncol, 2.8 * nrow), squeeze=False)
-        groups = [(None, ok & held)]
-        if other is not None:
-            z = col(other)
-            groups = [(lev, ok & held & (z == lev)) for lev in np.unique(z)]
-        for ax, name in zip(axes.flat, names[:nplot], strict=False):
-            y = col(name)
-            for lev, mask in groups:
-                order = np.argsort(x[mask])
-                label = None if lev is None else f"{prom.get(other, other)} = {lev:.4g}"
-                ax.plot(x[mask][order], y[mask][order], "o-", ms=3, lw=1, label=label)
-            ax.set_xlabel(f"{prom.get(factor, factor)} [{units.get(factor) or '-'}]")
-            ax.set_ylabel(f"{name} [{units.get(name) or '-'}]")
-            ax.grid(True, alpha=0.3)
-        if other is not None and nplot:
-            axes.flat[0].legend(fontsize=7)
-        for ax in list(axes.flat)[nplot:]:
-            ax.set_visible(False)
-        held_txt = ("; shown at " + ", ".join(notes)) if notes else ""
-        fig.suptitle(f"DOE: {ok.sum()} of {len(cases)} cases succeeded{held_txt}", fontsize=10)
-        fig.tight_layout()
-        path = plots_dir / "doe_responses.png"
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
-        return [path]
-    for group, names in (("design_variables", dvs), ("responses", responses)):
-        fig, ax = plt.subplots(figsize=(7, 4))
-        for name in names:
-            y = np.array([np.asarray(c.get_val(name)).reshape(-1) for c in cases])
-            for j in range(y.shape[1]):
-                label = prom.get(name, name) + (f"[{j}]" if y.shape[1] > 1 else "")
-                ax.plot(np.arange(len(cases)), y[:, j], "o-", ms=3, label=label)
-        ax.set_xlabel("driver iteration")
-        ax.set_ylabel("value (SI)")
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=8)
-        ax.set_title(group.replace("_", " "))
-        fig.tight_layout()
-        path = plots_dir / f"history_{group}.png"
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
-        written.append(path)
+    for group in ("design_variables", "responses"):
+        fig = history_figure(reader, group)
+        if fig is not None:
+            written.append(save(fig, plots_dir / f"history_{group}.png"))
     return written
 
 

@@ -8,7 +8,8 @@ import dataclasses
 
 import numpy as np
 
-from astpe_mdao.post.plots import _plt
+from astpe_mdao.post.style import legend_below, legend_right, save
+from astpe_mdao.post.style import plt as _plt
 
 
 def sem_design(case, values):
@@ -59,30 +60,45 @@ def _solve(case, values):
 
 
 def surface_pressure(case, values, path):
-    """Surface pressure over freestream along the keel line, lower and upper (cf. Figure 8)."""
+    """Write :func:`surface_pressure_figure` to ``path``; return ``path``."""
+    return save(surface_pressure_figure(case, values), path)
+
+
+def surface_pressure_figure(case, values):
+    """Surface pressure over freestream along x, lower and upper surfaces (cf. Figure 8).
+
+    Every spanwise strip of panels is drawn; the keel strips (the plane of symmetry) of the
+    engine module and of the upper surface in bold, the other strips thin, one colour per
+    surface. Below, the keel-line side view for orientation.
+    """
     plt = _plt()
     g, f, r, p_inf = _solve(case, values)
     pan = r.panels
-    fig, (ax, ax2) = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True)
+    fig, (ax, ax2) = plt.subplots(2, 1, figsize=(9, 6.2), sharex=True,
+                                  gridspec_kw={"height_ratios": [3, 1.3]})
     x = pan.centroid[0]
     names = {0: "lower surface, engine module", 1: "lower surface, outboard", 2: "upper surface"}
     colors = {0: "C3", 1: "C1", 2: "C0"}
-    done = set()
+    labelled = set()
     for k in range(x.shape[0]):
         s = int(pan.surface[k, 0])
         keel = s != 1 and (k == 0 or pan.surface[k - 1, 0] != s)
-        lab = names[s] + (" (keel strip)" if keel else "") if s not in done or keel else None
-        done.add(s)
+        key = (s, keel)
+        lab = None
+        if key not in labelled:
+            lab = names[s] + (", keel strip" if keel else ", spanwise strips")
+            labelled.add(key)
         pr = r.p[k] / p_inf
         segs = np.split(np.arange(x.shape[1]), np.nonzero(pan.restart[k])[0])
         for idx in segs:
             if len(idx):
-                ax.plot(x[k, idx], pr[idx], "-", color=colors[s], lw=2.2 if keel else 0.8,
-                        label=lab)
+                ax.plot(x[k, idx], pr[idx], "-" if keel or s == 1 else "--", color=colors[s],
+                        lw=2.2 if keel else 0.8, label=lab)
                 lab = None
     ax.axhline(1.0, color="0.6", lw=0.8, ls=":")
-    ax.set_ylabel("p / p_inf")
-    ax.legend(fontsize=8)
+    ax.set_ylabel("p / p_inf [-]")
+    ax.grid(True, alpha=0.3)
+    legend_right(ax)
     ax.set_title(
         f"{case.name}: modified shock-expansion surface pressure, M = {f['mach']:g}, "
         f"h = {f['altitude'] / 1e3:g} km, alpha = {np.degrees(f['alpha']):g} deg, "
@@ -91,48 +107,54 @@ def surface_pressure(case, values, path):
     )
     # Keel-line side view for orientation.
     xs = np.linspace(1e-4, 1.0, 400) * g.x_tail
-    ax2.plot(xs, g.z_upper(xs, 0 * xs), "k-", lw=1.5, label="upper keel line")
+    ax2.plot(xs, g.z_upper(xs, 0 * xs), "k-", lw=1.5, label="outer mould line (keel)")
     xl = xs[xs <= g.x_lip]
-    ax2.plot(xl, g.z_lower(xl, 0 * xl), "k-", lw=1.5, label="forebody and ramps")
-    xc = xs[(xs >= g.x_lip) & (xs <= g.x_cowl_te)]
-    ax2.plot(xc, g.z_lip - g.params.cowl_thickness + 0 * xc, "k-", lw=2.5, label="cowl")
-    xd = np.linspace(g.x_shoulder, g.x_combustor_exit, 50)
-    ax2.plot(xd, g.body_wall_z(xd), "0.4", lw=1, label="engine duct (internal)")
+    ax2.plot(xl, g.z_lower(xl, 0 * xl), "k-", lw=1.5)
     xn = np.linspace(g.x_combustor_exit, g.x_hinge, 20)
     ax2.plot(xn, g.nozzle_ramp_z(xn), "k-", lw=1.5)
+    xc = xs[(xs >= g.x_lip) & (xs <= g.x_cowl_te)]
+    ax2.plot(xc, g.z_lip - g.params.cowl_thickness + 0 * xc, "C7-", lw=3, label="cowl")
+    xd = np.linspace(g.x_shoulder, g.x_combustor_exit, 50)
+    ax2.plot(xd, g.body_wall_z(xd), "k--", lw=1, label="engine duct wall (internal)")
     ang = g.params.nozzle_ramp_angle - f["delta"]
     c = g.params.flap_chord
     ax2.plot([g.x_hinge, g.x_hinge + c * np.cos(ang)], [g.z_hinge, g.z_hinge + c * np.sin(ang)],
              "C3-", lw=2.5, label="control surface")
-    ax2.set_aspect("equal", adjustable="datalim")
-    ax2.set_xlabel("x from the nose, m")
-    ax2.set_ylabel("z, m")
-    ax2.legend(fontsize=7, ncol=3)
+    ax2.set_title("keel-line side view (vertical scale exaggerated)", fontsize=9)
+    ax2.set_xlabel("x from the nose [m]")
+    ax2.set_ylabel("z [m]")
+    ax2.grid(True, alpha=0.3)
+    legend_right(ax2)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    return fig
 
 
 def sem_planform(case, values, path):
+    """Write :func:`sem_planform_figure` to ``path``; return ``path``."""
+    return save(sem_planform_figure(case, values), path)
+
+
+def sem_planform_figure(case, values):
     """Planform and cross-sections of the SEM."""
     from astpe_mdao.vehicle.geometry import build_geometry
 
     plt = _plt()
     p, _ = sem_design(case, values)
     g = build_geometry(p, gamma=case.vehicle.engine.gamma)
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 3.8), gridspec_kw={"width_ratios": [2, 1]})
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4), gridspec_kw={"width_ratios": [2, 1]})
     x = np.linspace(0.0, 1.0, 300) * g.x_tail
     b = g.halfspan(x)
     a1.fill_between(x, -b, b, color="0.85")
-    a1.plot(x, b, "k-", x, -b, "k-")
+    a1.plot(x, b, "k-", label="leading edge")
+    a1.plot(x, -b, "k-")
     wi = 0.5 * p.inner_span
     a1.plot([0, g.x_tail], [wi, wi], "C3--", lw=0.8, label="engine module")
     a1.plot([0, g.x_tail], [-wi, -wi], "C3--", lw=0.8)
     a1.set_aspect("equal")
-    a1.set_xlabel("x, m")
-    a1.set_ylabel("y, m")
+    a1.set_xlabel("x from the nose [m]")
+    a1.set_ylabel("y [m]")
     a1.set_title("planform", fontsize=9)
-    a1.legend(fontsize=8)
+    legend_below(a1, ncol=2)
     for xs in (0.5 * p.forebody_length, p.forebody_length, 0.5 * (g.x_lip + g.x_cowl_te),
                0.97 * g.x_tail):
         y = np.linspace(0.0, 1.0, 200) * g.halfspan(np.array([xs]))[0]
@@ -140,10 +162,10 @@ def sem_planform(case, values, path):
         line, = a2.plot(np.r_[-y[::-1], y], np.r_[zu[::-1], zu], label=f"x = {xs:.2f} m")
         a2.plot(np.r_[-y[::-1], y], np.r_[zl[::-1], zl], color=line.get_color())
     a2.set_aspect("equal")
-    a2.set_xlabel("y, m")
-    a2.set_ylabel("z, m")
+    a2.set_xlabel("y [m]")
+    a2.set_ylabel("z [m]")
     a2.set_title("cross-sections", fontsize=9)
-    a2.legend(fontsize=7)
+    legend_below(a2, ncol=2)
+    fig.suptitle(f"{case.name}: SEM geometry", fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    return fig

@@ -8,7 +8,8 @@ call the model made).
 
 import numpy as np
 
-from astpe_mdao.post.plots import _plt
+from astpe_mdao.post.style import legend_below, save
+from astpe_mdao.post.style import plt as _plt
 
 
 def _v(values, name):
@@ -16,6 +17,11 @@ def _v(values, name):
 
 
 def combustor_profiles(case, values, path):
+    """Write :func:`combustor_profiles_figure` to ``path``; return ``path``."""
+    return save(combustor_profiles_figure(case, values), path)
+
+
+def combustor_profiles_figure(case, values):
     """Figure 10: frozen Mach number and pressure, then temperature and mass fractions."""
     from astpe_mdao.chemistry.mechanism import load_mechanism
 
@@ -24,31 +30,28 @@ def combustor_profiles(case, values, path):
     x = _v(values, "combustor_x_profile")
     Y = _v(values, "combustor_Y_profile").reshape(len(names), -1)
     plt = _plt()
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
-    a1.plot(x, _v(values, "combustor_M_profile"), "b-", label="frozen Mach number")
-    a1.set_xlabel("x from the isolator entrance, m")
-    a1.set_ylabel("M")
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(12, 4.4))
+    a1.plot(x, _v(values, "combustor_M_profile"), "C0-", label="frozen Mach number (left)")
+    a1.set_xlabel("x from the isolator entrance [m]")
+    a1.set_ylabel("frozen Mach number [-]")
     b1 = a1.twinx()
-    b1.plot(x, _v(values, "combustor_p_profile") / 1e5, "r-", label="p")
-    b1.set_ylabel("p, bar")
-    a1.set_title("(a) Mach number and pressure")
-    a1.legend(loc="upper left", fontsize=8)
-    b1.legend(loc="upper right", fontsize=8)
-    a2.plot(x, _v(values, "combustor_T_profile"), "k-", label="T")
-    a2.set_xlabel("x from the isolator entrance, m")
-    a2.set_ylabel("T, K")
+    b1.plot(x, _v(values, "combustor_p_profile") / 1e5, "C3-", label="pressure (right)")
+    b1.set_ylabel("pressure [bar]")
+    a1.set_title("(a) Mach number and pressure", fontsize=10)
+    legend_below(a1, a1.get_lines() + b1.get_lines(), ncol=2)
+    a2.plot(x, _v(values, "combustor_T_profile"), "k-", label="temperature (left)")
+    a2.set_xlabel("x from the isolator entrance [m]")
+    a2.set_ylabel("static temperature [K]")
     b2 = a2.twinx()
     for k, n in enumerate(names):
         if np.max(Y[k]) > 0.01 and n not in ("N2",):
-            b2.plot(x, Y[k], "--", lw=1, label=n)
-    b2.set_ylabel("mass fraction")
-    b2.legend(loc="center right", fontsize=7)
-    a2.set_title("(b) temperature and mass fractions")
-    fig.suptitle(f"{case.name}: isolator and combustor at the design point")
+            b2.plot(x, Y[k], "--", lw=1.2, color=f"C{len(b2.lines)}", label=f"{n} (right)")
+    b2.set_ylabel("mass fraction [-]")
+    a2.set_title("(b) temperature and mass fractions (> 1 %, N2 not shown)", fontsize=10)
+    legend_below(a2, a2.get_lines() + b2.get_lines(), ncol=4)
+    fig.suptitle(f"{case.name}: isolator and combustor at the design point", fontsize=11)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return fig
 
 
 def nozzle_flow(case, values):
@@ -72,36 +75,46 @@ def nozzle_flow(case, values):
 
 
 def control_effectiveness(case, sweep, path):
-    """Figure 13: pitching-moment coefficient and force increments against the deflection."""
+    """Write :func:`control_effectiveness_figure` to ``path``; return ``path``."""
+    return save(control_effectiveness_figure(case, sweep), path)
+
+
+def control_effectiveness_figure(case, sweep):
+    """Figure 13: pitching-moment coefficient, force and moment increments against delta.
+
+    One panel per quantity (the force and the moment increments have different units and,
+    for a flap far behind the moment reference, nearly proportional curves).
+    """
     plt = _plt()
     d = np.degrees(np.asarray(sweep["delta"], dtype=float))
 
     def col(k):
         return np.array([np.nan if v is None else v for v in sweep[k]], dtype=float)
 
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
-    a1.plot(d, col("C_M"), "ko-")
+    fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(13, 4.2))
+    xlabel = "control deflection delta [deg]\n(trailing edge down)"
+    a1.plot(d, col("C_M"), "ko-", ms=4, label="C_M")
     fb = np.array([bool(v) for v in sweep["flap_fallback"]])
     if fb.any():
         a1.plot(d[fb], col("C_M")[fb], "rs", mfc="none", ms=10,
                 label="flap by the oblique-shock fallback")
-        a1.legend(fontsize=8)
     a1.axhline(0.0, color="0.6", lw=0.8)
-    a1.set_xlabel("control deflection delta, deg (trailing edge down)")
-    a1.set_ylabel("C_M")
-    a1.set_title("(a) pitching-moment coefficient")
-    for k, st in (("dF_x", "b^-"), ("dF_z", "rv-")):
-        a2.plot(d, col(k), st, label=k + " (N)")
-    a2.set_xlabel("control deflection delta, deg (trailing edge down)")
-    a2.set_ylabel("force increment against delta = 0, N")
-    b2 = a2.twinx()
-    b2.plot(d, col("dM_y"), "g.-", label="dM_y (N m)")
-    b2.set_ylabel("dM_y, N m")
-    a2.legend(loc="upper left", fontsize=8)
-    b2.legend(loc="lower right", fontsize=8)
-    a2.set_title("(b) body-axis force and moment increments")
-    fig.suptitle(f"{case.name}: control-surface effectiveness at phi = {case.flight.phi:g}")
+    a1.set_ylabel("pitching-moment coefficient C_M [-]")
+    a1.set_title("(a) pitching moment", fontsize=10)
+    a2.plot(d, col("dF_x"), "C0^-", label="dF_x (axial)")
+    a2.plot(d, col("dF_z"), "C3v--", label="dF_z (normal)")
+    a2.axhline(0.0, color="0.6", lw=0.8)
+    a2.set_ylabel("force increment from delta = 0 [N]")
+    a2.set_title("(b) body-axis force increments", fontsize=10)
+    a3.plot(d, col("dM_y"), "C2s-", ms=4, label="dM_y")
+    a3.axhline(0.0, color="0.6", lw=0.8)
+    a3.set_ylabel("pitching-moment increment dM_y [N m]")
+    a3.set_title("(c) pitching-moment increment", fontsize=10)
+    for ax in (a1, a2, a3):
+        ax.set_xlabel(xlabel)
+        ax.grid(True, alpha=0.3)
+        legend_below(ax, ncol=1)
+    fig.suptitle(f"{case.name}: control-surface effectiveness at M = {case.flight.mach:g}, "
+                 f"equivalence ratio phi = {case.flight.phi:g}", fontsize=11)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return fig
