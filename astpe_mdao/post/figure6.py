@@ -22,7 +22,8 @@ import numpy as np
 
 from astpe_mdao.errors import AstpeAnalysisError
 from astpe_mdao.gasdynamics import theta_from_beta
-from astpe_mdao.post.plots import _plt
+from astpe_mdao.post.style import plt as _plt
+from astpe_mdao.post.style import save
 from astpe_mdao.vehicle.waverider import vwa_aero, vwa_params
 from astpe_mdao.vehicle.waverider.off_design import oc_off_design
 from astpe_mdao.vehicle.waverider.osculating_cone import osculating_cone_waverider
@@ -77,35 +78,40 @@ def write(outdir):
         fh.write("sweep,x,L_over_D_vwa,L_over_D_osculating_cone\n")
         for r in rows:
             fh.write(f"{r[0]},{r[1]:.6g},{r[2]:.6g},{r[3]:.6g}\n")
+    return save(figure(rows, oc), out / "figure6.png"), csv
+
+
+def figure(rows, oc):
+    """The Figure 6 plot of the ``rows`` and the osculating-cone design ``oc`` of :func:`sweep`."""
     plt = _plt()
-    fig, axes = plt.subplots(2, 2, figsize=(10, 6.5), sharex="col")
-    for col, kind, label in ((0, "mach", "Mach number (alpha = 0)"),
-                             (1, "alpha", "angle of attack, deg (Mach 8)")):
+    fig, axes = plt.subplots(2, 2, figsize=(10, 6.8), sharex="col", layout="constrained")
+    for col, kind, label in ((0, "mach", "freestream Mach number, alpha = 0 [-]"),
+                             (1, "alpha", "angle of attack at Mach 8 [deg]")):
         rr = [r for r in rows if r[0] == kind]
         x = np.array([r[1] for r in rr])
         v = np.array([r[2] for r in rr])
         o = np.array([r[3] for r in rr])
         ax = axes[0, col]
-        ax.plot(x, v, "C0-o", ms=3, label="variable wedge angle (strip theory)")
-        ax.plot(x, o, "C3-s", ms=3, label="osculating cone (modified shock-expansion)")
+        first = col == 0
+        ax.plot(x, v, "C0-o", ms=3,
+                label="variable wedge angle (strip theory)" if first else None)
+        ax.plot(x, o, "C3-s", ms=3,
+                label="osculating cone (modified shock-expansion)" if first else None)
         xd = DESIGN_MACH if kind == "mach" else 0.0
-        ax.plot([xd], [oc.lift_to_drag], "k*", ms=10, label="osculating cone, exact design flow")
-        ax.set_ylabel("L/D (inviscid)")
+        ax.plot([xd], [oc.lift_to_drag], "k*", ms=10,
+                label="osculating cone, exact design flow" if first else None)
+        ax.set_ylabel("L/D, inviscid [-]")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
         ax2 = axes[1, col]
         ax2.plot(x, 100.0 * (v - o) / o, "k-", lw=1.2)
         ax2.axhline(0.0, color="0.6", lw=0.8)
-        ax2.set_ylabel("VWA vs osculating cone, %")
+        ax2.set_ylabel("VWA against osculating cone [%]")
         ax2.set_xlabel(label)
         ax2.grid(alpha=0.3)
+    fig.legend(loc="outside lower center", ncol=3, fontsize=8, frameon=False)
     fig.suptitle("Mach 8, zero-incidence waverider design off design (cf. AIAA 2010-1122 Fig. 6)",
                  fontsize=10)
-    fig.tight_layout()
-    png = out / "figure6.png"
-    fig.savefig(png, dpi=120)
-    plt.close(fig)
-    return png, csv
+    return fig
 
 
 if __name__ == "__main__":

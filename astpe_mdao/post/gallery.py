@@ -53,13 +53,17 @@ FIGURES = {
     "inlet_optimize": ("run", {
         "inlet_flowpath.png": "Inlet flowpath of the SLSQP-optimised ramps.",
         "inlet_off_design.png": "Off-design performance of the SLSQP-optimised inlet.",
-        "history_design_variables.png": "SLSQP history of the design variables, one panel each.",
+        "history_design_variables.png": "SLSQP history of the design variables (angles in deg).",
         "history_responses.png": "SLSQP history of the objective and of each constraint with "
                                  "its bound, one panel each.",
     }),
     "inlet_umdopt": ("optimize", {
         "inlet_flowpath.png": "Inlet flowpath of the DE + SQP (UMDOpt) optimum.",
         "inlet_off_design.png": "Off-design performance of the DE + SQP optimum.",
+        "history_design_variables.png": "DE + SQP: the design variables of every recorded "
+                                        "evaluation.",
+        "history_responses.png": "DE + SQP: objective and constraint (with its bound) of every "
+                                 "recorded evaluation.",
     }),
     "beam_sem": ("run", {
         "fig21_thickness_EI_GJ.png": "Figure 21: stress-ratio sized skin thickness, EI and GJ "

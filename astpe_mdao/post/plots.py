@@ -155,8 +155,9 @@ def inlet_off_design_figure(case, values):
             ax.plot(r[:, 0], r[:, 4], "k--", label="kinetic-energy efficiency, isolator entrance")
         else:
             ax.plot(r[:, 0], y, "C0-")
-        ax.axvline(dm, color="0.5", lw=0.8, ls=":", label="design Mach number" if i == 0 else None)
-        ax.axvline(m_flight, color="r", lw=0.8, ls=":", label="flight Mach number" if i == 0
+        ax.axvline(dm, color="0.3", lw=1.0, ls="--", label="design Mach number" if i == 0
+                   else None)
+        ax.axvline(m_flight, color="r", lw=1.2, ls=":", label="flight Mach number" if i == 0
                    else None)
         ax.set_ylabel(label)
         ax.grid(True, alpha=0.3)

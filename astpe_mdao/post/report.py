@@ -102,8 +102,10 @@ def doe_figure(reader):
     def pname(n):
         return prom.get(n, n)
 
-    def unit(n):
-        return units.get(pname(n), units.get(n))
+    meta = reader.problem_metadata.get("variables", {})
+
+    def unit(n):  # outputs by promoted name; a design variable also from the driver's metadata
+        return units.get(pname(n), units.get(n)) or meta.get(n, {}).get("units")
 
     factor = dvs[0]
     other = dvs[1] if len(dvs) > 1 else None
@@ -209,14 +211,17 @@ def history_figure(reader, group):
     nrow = int(np.ceil(len(names) / ncol))
     fig, axes = plt.subplots(nrow, ncol, figsize=(4.3 * ncol, 3.3 * nrow), squeeze=False)
     it = np.arange(len(cases))
+    # a population driver records hundreds of cases: dots, not a zig-zag line
+    style = {"marker": "o", "ms": 3, "ls": "-"} if len(cases) <= 60 else {
+        "marker": ".", "ms": 3, "ls": "none"}
     for ax, (name, kind) in zip(axes.flat, names, strict=False):
         pn = prom.get(name, name)
-        unit = units.get(pn, units.get(name))
+        unit = units.get(pn, units.get(name)) or meta.get(name, {}).get("units")
         y = np.array([np.asarray(c.get_val(name)).reshape(-1) for c in cases])
         y, shown_unit = _display(y, unit)
         for j in range(y.shape[1]):
             label = f"{pn}[{j}]" if y.shape[1] > 1 else None
-            ax.plot(it, y[:, j], "o-", ms=3, color=f"C{j % 10}", label=label)
+            ax.plot(it, y[:, j], color=f"C{j % 10}", label=label, **style)
         m = meta.get(name, meta.get(pn, {}))
         bounds = []
         if kind == "constraint":
@@ -229,14 +234,14 @@ def history_figure(reader, group):
                 bounds.append(f"{key} {float(bv):.4g}")
         ax.set_title(f"{kind}: {pn}" + (f" ({', '.join(bounds)})" if bounds else ""),
                      fontsize=9)
-        ax.set_xlabel("driver iteration [-]")
+        ax.set_xlabel("driver case, in recorded order [-]")
         ax.set_ylabel(f"{pn} [{shown_unit}]")
         ax.grid(True, alpha=0.3)
         if ax.get_legend_handles_labels()[0]:
             legend_below(ax, ncol=3)
     for ax in list(axes.flat)[len(names):]:
         ax.set_visible(False)
-    fig.suptitle(f"driver history: {group.replace('_', ' ')} ({len(cases)} iterations)",
+    fig.suptitle(f"driver history: {group.replace('_', ' ')} ({len(cases)} driver cases)",
                  fontsize=10)
     fig.tight_layout()
     return fig
@@ -260,10 +265,11 @@ def history_plots(reader, plots_dir):
         fig, _ = doe_figure(reader)
         return [save(fig, plots_dir / "doe_responses.png")]
     written = []
-    for group in ("design_variables", "responses"):
+    for group, file in (("design_variables", "history_design_variables.png"),
+                        ("responses", "history_responses.png")):
         fig = history_figure(reader, group)
         if fig is not None:
-            written.append(save(fig, plots_dir / f"history_{group}.png"))
+            written.append(save(fig, plots_dir / file))
     return written
 
 

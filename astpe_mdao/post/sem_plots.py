@@ -8,7 +8,7 @@ import dataclasses
 
 import numpy as np
 
-from astpe_mdao.post.style import legend_below, legend_right, save
+from astpe_mdao.post.style import legend_right, save
 from astpe_mdao.post.style import plt as _plt
 
 
@@ -141,11 +141,11 @@ def sem_planform_figure(case, values):
     plt = _plt()
     p, _ = sem_design(case, values)
     g = build_geometry(p, gamma=case.vehicle.engine.gamma)
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4), gridspec_kw={"width_ratios": [2, 1]})
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(10, 6.6), gridspec_kw={"height_ratios": [1, 2.4]})
     x = np.linspace(0.0, 1.0, 300) * g.x_tail
     b = g.halfspan(x)
     a1.fill_between(x, -b, b, color="0.85")
-    a1.plot(x, b, "k-", label="leading edge")
+    a1.plot(x, b, "k-", label="planform outline")
     a1.plot(x, -b, "k-")
     wi = 0.5 * p.inner_span
     a1.plot([0, g.x_tail], [wi, wi], "C3--", lw=0.8, label="engine module")
@@ -153,19 +153,21 @@ def sem_planform_figure(case, values):
     a1.set_aspect("equal")
     a1.set_xlabel("x from the nose [m]")
     a1.set_ylabel("y [m]")
-    a1.set_title("planform", fontsize=9)
-    legend_below(a1, ncol=2)
+    a1.set_title("planform (dotted: the stations of the cross-sections)", fontsize=9)
+    legend_right(a1)
     for xs in (0.5 * p.forebody_length, p.forebody_length, 0.5 * (g.x_lip + g.x_cowl_te),
                0.97 * g.x_tail):
         y = np.linspace(0.0, 1.0, 200) * g.halfspan(np.array([xs]))[0]
         zu, zl = g.z_upper(xs + 0 * y, y), g.z_lower(xs + 0 * y, y)
         line, = a2.plot(np.r_[-y[::-1], y], np.r_[zu[::-1], zu], label=f"x = {xs:.2f} m")
         a2.plot(np.r_[-y[::-1], y], np.r_[zl[::-1], zl], color=line.get_color())
+        a1.axvline(xs, color=line.get_color(), lw=1.0, ls=":")
     a2.set_aspect("equal")
     a2.set_xlabel("y [m]")
     a2.set_ylabel("z [m]")
     a2.set_title("cross-sections", fontsize=9)
-    legend_below(a2, ncol=2)
+    a2.grid(True, alpha=0.3)
+    legend_right(a2)
     fig.suptitle(f"{case.name}: SEM geometry", fontsize=10)
     fig.tight_layout()
     return fig

@@ -3,7 +3,7 @@ patch and the optimisation history, from the run's summary."""
 
 import numpy as np
 
-from astpe_mdao.post.style import legend_below, save
+from astpe_mdao.post.style import legend_below, legend_right, save
 from astpe_mdao.post.style import plt as _plt
 
 
@@ -34,7 +34,7 @@ def thickness_figure(case, values, opt):
     ax.set_xticklabels(names, rotation=20, ha="right", fontsize=8)
     ax.set_ylabel(f"{case.vehicle.tps.sized_layer} thickness [mm]")
     ax.grid(True, axis="y", alpha=0.3)
-    legend_below(ax, ncol=2)
+    legend_right(ax)
     ax.set_title(f"{case.name}: TPS ({case.vehicle.tps.concept}) thickness per patch")
     fig.tight_layout()
     return fig

@@ -16,7 +16,6 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from matplotlib.colors import to_rgba  # noqa: E402
-from matplotlib.ticker import FixedFormatter  # noqa: E402
 
 UNIT = re.compile(r"\[[^\[\]]+\]$")
 
@@ -28,12 +27,17 @@ def _shown(axis):
     return any(t.get_visible() and t.get_text() for t in axis.get_ticklabels())
 
 
+def _numeric(text):
+    """A number as matplotlib writes tick labels: '1.5', '\u22122', '$\\mathdefault{10^{4}}$'."""
+    for token in ("$", "\\mathdefault", "{", "}", "^", "\u2212"):
+        text = text.replace(token, "" if token != "\u2212" else "-")
+    return re.fullmatch(r"\s*[-+]?[0-9.]+([eE][-+]?[0-9]+)?\s*", text) is not None
+
+
 def _categorical(axis):
-    """Tick labels set as names (a bar chart per patch) need no unit."""
-    fmt = axis.get_major_formatter()
-    if not isinstance(fmt, FixedFormatter):
-        return False
-    return any(not re.fullmatch(r"[-+0-9.eE\s\u2212]+", s) for s in fmt.seq if s)
+    """Tick labels that are names (a bar chart per patch) need no unit."""
+    texts = [t.get_text() for t in axis.get_ticklabels() if t.get_text()]
+    return bool(texts) and not all(_numeric(s) for s in texts)
 
 
 def _has_data(ax):

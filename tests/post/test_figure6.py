@@ -7,7 +7,7 @@ from astpe_mdao.gasdynamics import theta_from_beta
 from astpe_mdao.post import figure6
 
 
-def test_sweep_identity_and_files(tmp_path, monkeypatch):
+def test_sweep_identity_and_files(tmp_path, monkeypatch, figure_check):
     rows, oc = figure6.sweep(machs=[6.0, 8.0, 10.0], alphas_deg=[0.0, 4.0])
     cot = 1.0 / np.tan(theta_from_beta(8.0, figure6.BETA))
     # VWA with m = n at alpha = 0: L/D = cot(theta) whatever the Mach number.
@@ -17,6 +17,7 @@ def test_sweep_identity_and_files(tmp_path, monkeypatch):
     # The osculating-cone L/D at the design point is close to its exact design-flow value.
     design = [r for r in rows if r[0] == "mach" and r[1] == 8.0][0]
     assert design[3] == pytest.approx(oc.lift_to_drag, rel=0.03)
+    figure_check(figure6.figure(rows, oc))
     monkeypatch.setattr(figure6, "sweep", lambda: (rows, oc))
     png, csv = figure6.write(tmp_path)
     assert png.stat().st_size > 10_000
