@@ -92,7 +92,7 @@ def control_effectiveness_figure(case, sweep):
         return np.array([np.nan if v is None else v for v in sweep[k]], dtype=float)
 
     fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(13, 4.2))
-    xlabel = "control deflection delta [deg]\n(trailing edge down)"
+    xlabel = "deflection delta, trailing edge down [deg]"
     a1.plot(d, col("C_M"), "ko-", ms=4, label="C_M")
     fb = np.array([bool(v) for v in sweep["flap_fallback"]])
     if fb.any():
