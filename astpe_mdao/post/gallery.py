@@ -19,7 +19,7 @@ ROOT = Path(__file__).resolve().parents[2]
 """The repository (the case files are in ``ROOT/cases``)."""
 
 FIGURES = {
-    "sem_baseline": ("run", {
+    "sem_baseline.toml": ("run", {
         "fig08_surface_pressure.png": "Figure 8: modified shock-expansion surface pressure along "
                                       "x, every spanwise strip, with the keel-line side view.",
         "fig10_combustor.png": "Figure 10: isolator and combustor profiles of Mach number, "
@@ -29,35 +29,35 @@ FIGURES = {
         "fig13_control_effectiveness.png": "Figure 13: pitching-moment coefficient, force and "
                                            "moment increments against the flap deflection.",
     }),
-    "sem_aero": ("run", {
+    "sem_aero.toml": ("run", {
         "sem_planform.png": "Planform and four cross-sections of the SEM airframe.",
         "surface_pressure.png": "Power-off surface pressure along x (cf. Figure 8).",
     }),
-    "sem_aero_sweep": ("run", {
+    "sem_aero_sweep.toml": ("run", {
         "sem_planform.png": "Planform and cross-sections of the DOE's own design point.",
         "surface_pressure.png": "Surface pressure at the DOE's own design point.",
         "doe_responses.png": "DOE over Mach number and angle of attack: every response that "
                              "varies, one curve per angle of attack.",
     }),
-    "inlet_mach7": ("run", {
+    "inlet_mach7.toml": ("run", {
         "inlet_flowpath.png": "Inlet ramps, cowl and ramp shocks at the Mach 7 design point.",
         "inlet_off_design.png": "Inlet mass capture, recovery, kinetic-energy efficiency and "
                                 "isolator-entrance Mach number against flight Mach number.",
     }),
-    "inlet_sweep": ("run", {
+    "inlet_sweep.toml": ("run", {
         "inlet_flowpath.png": "Inlet flowpath at the DOE's own point.",
         "inlet_off_design.png": "Inlet off-design sweep at the DOE's own point.",
         "doe_responses.png": "DOE of the inlet: every response that varies against the first "
                              "factor, one curve per level of the second.",
     }),
-    "inlet_optimize": ("run", {
+    "inlet_optimize.toml": ("run", {
         "inlet_flowpath.png": "Inlet flowpath of the SLSQP-optimised ramps.",
         "inlet_off_design.png": "Off-design performance of the SLSQP-optimised inlet.",
         "history_design_variables.png": "SLSQP history of the design variables (angles in deg).",
         "history_responses.png": "SLSQP history of the objective and of each constraint with "
                                  "its bound, one panel each.",
     }),
-    "inlet_umdopt": ("optimize", {
+    "inlet_umdopt.toml": ("optimize", {
         "inlet_flowpath.png": "Inlet flowpath of the DE + SQP (UMDOpt) optimum.",
         "inlet_off_design.png": "Off-design performance of the DE + SQP optimum.",
         "history_design_variables.png": "DE + SQP: the design variables of every recorded "
@@ -65,28 +65,31 @@ FIGURES = {
         "history_responses.png": "DE + SQP: objective and constraint (with its bound) of every "
                                  "recorded evaluation.",
     }),
-    "beam_sem": ("run", {
+    "beam_sem.toml": ("run", {
         "fig21_thickness_EI_GJ.png": "Figure 21: stress-ratio sized skin thickness, EI and GJ "
                                      "along the body.",
         "fig22_frequencies.png": "Figure 22: free-free elastic bending frequencies.",
         "fig23_mode_shapes.png": "Figure 23: free-free mode shapes and their slopes.",
     }),
-    "tps_demo": ("run", {
+    "tps_demo.toml": ("run", {
         "fig19_tps_thickness.png": "Figure 19: TPS thickness per patch, sized to the limit and "
                                    "at minimum mass.",
         "fig20_tps_history.png": "Figure 20: TPS mass and largest bondline temperature over "
                                  "the SLSQP iterations.",
     }),
-    "combustor_jeta": ("run", {
+    "combustor_jeta.toml": ("run", {
         "combustor_profiles.png": "Jet-A combustor: Mach number, pressure, temperature and "
                                   "mass fractions along x.",
     }),
-    "combustor_multiport": ("run", {
+    "combustor_multiport.toml": ("run", {
         "combustor_profiles.png": "Combustor with several injection ports and a pilot: "
                                   "profiles along x with the mixing regions.",
     }),
 }
-"""``{case: (astpe command, {figure file: caption})}``: what each example case writes."""
+"""``{case file: (astpe command, {figure file: caption})}``: what each example case writes."""
+
+CASES = {Path(k).stem: v for k, v in FIGURES.items()}
+""":data:`FIGURES` by case name (the file's stem): the gallery's folder names."""
 
 FIGURE6 = {"figure6.png": "Figure 6: L/D of a Mach 8 waverider off design, variable wedge "
                           "angle against osculating cone."}
@@ -108,7 +111,7 @@ def run_case(name, command, out):
     return proc
 
 
-def index_markdown(figures=FIGURES, figure6=FIGURE6):
+def index_markdown(figures=CASES, figure6=FIGURE6):
     """The gallery page: each case's command, then each figure with its caption."""
     lines = [
         "# Figure gallery",
@@ -129,14 +132,14 @@ def index_markdown(figures=FIGURES, figure6=FIGURE6):
 
 
 def build(out, cases=None):
-    """Run the cases (all of :data:`FIGURES`, or the names in ``cases``) and copy their figures
+    """Run the cases (all of :data:`CASES`, or the names in ``cases``) and copy their figures
     into ``out``; rewrite ``out/README.md``. Returns the list of files written."""
     from astpe_mdao.post import figure6
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    names = list(FIGURES) if cases is None else list(cases)
-    unknown = [n for n in names if n not in FIGURES and n != "figure6"]
+    names = list(CASES) if cases is None else list(cases)
+    unknown = [n for n in names if n not in CASES and n != "figure6"]
     if unknown:
         raise ValueError(f"not in the gallery: {', '.join(unknown)}")
     written = []
@@ -144,7 +147,7 @@ def build(out, cases=None):
         for name in names:
             if name == "figure6":
                 continue
-            command, files = FIGURES[name]
+            command, files = CASES[name]
             run = Path(tmp) / name
             print(f"astpe {command} cases/{name}.toml", flush=True)
             run_case(name, command, run)

@@ -72,6 +72,25 @@ def is_round_off(y, scale=0.0, rel=ROUND_OFF):
     return bool(np.ptp(y) <= rel * ref)
 
 
+def _classify_responses(data, units):
+    """Split the DOE responses ``{name: values}`` into those that vary, those that vary at
+    round-off level only (against the largest magnitude of any response in the same unit: the
+    noise of a zero response has no scale of its own) and those that do not vary at all."""
+    scale = {}
+    for n, y in data.items():
+        u = units.get(n)
+        scale[u] = max(scale.get(u, 0.0), float(np.max(np.abs(y))))
+    names, noise, fixed = [], [], []
+    for n, y in data.items():
+        if np.ptp(y) == 0.0:
+            fixed.append(n)
+        elif is_round_off(y, scale[units.get(n)]):
+            noise.append(n)
+        else:
+            names.append(n)
+    return names, noise, fixed
+
+
 def doe_figure(reader):
     """DOE responses against the first factor, one series per level of the second.
 
@@ -129,18 +148,7 @@ def doe_figure(reader):
         y = col(n)[ok & held]  # as plotted: further factors at their middle level
         if y.size:
             data[n] = y
-    scale = {}
-    for n, y in data.items():
-        u = units.get(n)
-        scale[u] = max(scale.get(u, 0.0), float(np.max(np.abs(y))))
-    names, noise, fixed = [], [], []
-    for n, y in data.items():
-        if np.ptp(y) == 0.0:
-            fixed.append(n)
-        elif is_round_off(y, scale[units.get(n)]):
-            noise.append(n)
-        else:
-            names.append(n)
+    names, noise, fixed = _classify_responses(data, units)
     nplot = min(len(names), MAX_PANELS)
     ncol = 3
     nrow = max(1, int(np.ceil(nplot / ncol)))
