@@ -1147,11 +1147,11 @@ def _sem_key(name):
 
 
 def scramjet_spec(vehicle):
-    """:class:`~astpe_mdao.vehicle.combustor.CombustorSpec` of the SEM's isolator/combustor duct
+    """:class:`~astpe_mdao.propulsion.combustor.CombustorSpec` of the SEM's isolator/combustor duct
     (study sem): the duct starts at the isolator entrance; its width, heights and lengths come
     from ``[vehicle.engine]`` and ``[vehicle.forebody]`` (the entry height, the SEM's throat
     height, is a model input), the fuel and mixing from ``[vehicle.scramjet]``."""
-    from astpe_mdao.vehicle.combustor import CombustorSpec, Pilot
+    from astpe_mdao.propulsion.combustor import CombustorSpec, Pilot
 
     c, e = vehicle["scramjet"], vehicle["engine"]
     pilot = None
@@ -1173,9 +1173,9 @@ def scramjet_spec(vehicle):
 
 
 def combustor_spec(vehicle):
-    """:class:`~astpe_mdao.vehicle.combustor.CombustorSpec` from a validated ``vehicle`` dict
+    """:class:`~astpe_mdao.propulsion.combustor.CombustorSpec` from a validated ``vehicle`` dict
     (the fuel ports, the pilot and the area profile included)."""
-    from astpe_mdao.vehicle.combustor import CombustorSpec, FuelPort, Pilot
+    from astpe_mdao.propulsion.combustor import CombustorSpec, FuelPort, Pilot
 
     c = vehicle["combustor"]
     ports = ()
@@ -1446,7 +1446,7 @@ def _check_study(ld, data):
         return
     if data["case"]["study"] == "inlet":
         from astpe_mdao.errors import AstpeAnalysisError
-        from astpe_mdao.vehicle.inlet import inlet_geometry
+        from astpe_mdao.propulsion.inlet import inlet_geometry
 
         inl = data["vehicle"]["inlet"]
         try:

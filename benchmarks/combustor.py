@@ -3,18 +3,18 @@
 Run with ``OPENBLAS_NUM_THREADS=1 python benchmarks/combustor.py`` (optionally name the cases:
 ``h2o2``, ``kundu``). For each mechanism the same problem is solved three ways, one run each:
 
-1. **reference**: the quasi-1-D equations of :mod:`astpe_mdao.vehicle.combustor` (mass,
+1. **reference**: the quasi-1-D equations of :mod:`astpe_mdao.propulsion.combustor` (mass,
    momentum, energy, species; velocity equation eq. 11) written out again below with Cantera's
    thermo and rates (``cantera.Solution``: ``partial_molar_enthalpies``, ``cp_mass``,
    ``net_production_rates``), integrated by ``scipy.integrate.solve_ivp(method="BDF")``
    piecewise between the same break stations as :func:`solve_combustor` (entry, duct
    stations, injector, mixing-profile kinks, end of mixing), with the same terminal choking
    event. BDF is run twice: with its own finite-difference Jacobian and with our analytic
-   Jacobian (the compiled :func:`~astpe_mdao.vehicle.combustor_kernels.jacobian`); the fastest
+   Jacobian (the compiled :func:`~astpe_mdao.propulsion.combustor_kernels.jacobian`); the fastest
    of the four variants (each Jacobian with atol 1e-10 or 1e-3 rtol) at the required accuracy
    is the reference for the speed target. A variant that takes over ``BUDGET`` (60 s) is
    abandoned and reported as failed.
-2. **ours, real**: :func:`astpe_mdao.vehicle.combustor.solve_combustor` (RODAS4 Rosenbrock with
+2. **ours, real**: :func:`astpe_mdao.propulsion.combustor.solve_combustor` (RODAS4 Rosenbrock with
    the analytic Jacobian, :mod:`astpe_mdao.chemistry.stiff`).
 3. **ours, complex step**: the same call with the entry temperature T0 + 1e-30 i; the
    imaginary part of the exit state over 1e-30 is d(exit)/dT0.
@@ -44,7 +44,7 @@ The cases (chosen to ignite and burn without choking; see the printed Mach minim
   T0 1300 K, p0 1 bar, M0 2.5, phi 0.6, area ratio 2 (as ``/tmp/i3/jeta.py``).
 
 Both: duct 0.05 m high and 0.1 m wide, constant area 0-0.75 m then linearly expanding to the
-exit at 1.5 m; injector at 0.05 m; Rogers mixing profile (:func:`astpe_mdao.vehicle.mixing.
+exit at 1.5 m; injector at 0.05 m; Rogers mixing profile (:func:`astpe_mdao.propulsion.mixing.
 rogers`) over 0.5 m with 90 % mixing efficiency; walls C_f = 0.002 at 1000 K.
 """
 
@@ -57,8 +57,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from astpe_mdao.chemistry.mechanism import _resolve, load_mechanism
-from astpe_mdao.vehicle import mixing
-from astpe_mdao.vehicle.combustor import (
+from astpe_mdao.propulsion import mixing
+from astpe_mdao.propulsion.combustor import (
     R_U,
     Duct,
     MassAddition,

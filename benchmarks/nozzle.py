@@ -12,7 +12,7 @@ import time
 import numpy as np
 
 from astpe_mdao.gasdynamics.isentropic_flow import area_ratio, isentropic
-from astpe_mdao.vehicle.nozzle import (
+from astpe_mdao.propulsion.nozzle import (
     minimum_length_nozzle,
     sern_flow,
     straight_ramp,

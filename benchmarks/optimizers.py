@@ -6,7 +6,7 @@ a 3-seed smoke run).
 
 Problems (known optima): CEC 2006 g06, g07, g09, g10 (Liang et al. 2006); Rastrigin, Ackley
 and Rosenbrock in 10-D (:mod:`astpe_mdao.optimize.problems`); and ``inlet``: the three-ramp
-Mach 7 inlet of :mod:`astpe_mdao.vehicle.inlet`, maximise the cowl-plane total-pressure recovery
+Mach 7 inlet of :mod:`astpe_mdao.propulsion.inlet`, maximise the cowl-plane total-pressure recovery
 over the three ramp angles (design variables in degrees, each 2 to 12) subject to the cowl-plane
 static temperature ``T_cowl >= T_min``, at flight Mach 7.0 = design Mach 7.0 (shock-on-lip by
 construction), altitude 27 km (US Standard Atmosphere 1976), capture height 0.25 m, alpha = 0.
@@ -210,7 +210,7 @@ def _inlet_physics():
     """Freestream at 27 km and the plain-numpy inlet model (no OpenMDAO)."""
     from astpe_mdao.atmosphere import us76
     from astpe_mdao.errors import AstpeAnalysisError
-    from astpe_mdao.vehicle.inlet import inlet_flow, inlet_geometry
+    from astpe_mdao.propulsion.inlet import inlet_flow, inlet_geometry
 
     state = us76(INLET_ALTITUDE)
     p_inf, T_inf = float(np.real(state.p)), float(np.real(state.T))

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from astpe_mdao.case import CaseError, combustor_spec, load_case, loads_case
-from astpe_mdao.vehicle.combustor import FuelPort, Pilot
+from astpe_mdao.propulsion.combustor import FuelPort, Pilot
 
 ROOT = Path(__file__).resolve().parents[1]
 JETA = (ROOT / "cases" / "combustor_jeta.toml").read_text()

@@ -1,4 +1,4 @@
-"""OpenMDAO component of the UCDA scramjet combustor (physics in astpe_mdao.vehicle.combustor).
+"""OpenMDAO component of the UCDA scramjet combustor (physics in astpe_mdao.propulsion.combustor).
 
 The partials are complex step through the whole reacting-flow solve (the Rosenbrock integrator
 carries the perturbation; DESIGN.md section 4): one complex solve per input.
@@ -10,7 +10,7 @@ import numpy as np
 import openmdao.api as om
 
 from astpe_mdao.chemistry.mechanism import load_mechanism
-from astpe_mdao.vehicle.combustor import CombustorSpec, run_combustor
+from astpe_mdao.propulsion.combustor import CombustorSpec, run_combustor
 
 #: Geometry and injection inputs: CombustorSpec field -> (units, desc). The spec gives the
 #: defaults; a field that the spec replaces (the lengths by an area profile, the injector

@@ -14,11 +14,11 @@ import numpy as np
 import openmdao.api as om
 
 from astpe_mdao.components.ucda import add_sem_inputs, sem_from_inputs
+from astpe_mdao.propulsion.combustor import air_frozen_mach
+from astpe_mdao.propulsion.inlet import R_AIR, InletGeometry, inlet_flow
 from astpe_mdao.vehicle import flowpath as fp
 from astpe_mdao.vehicle.aero import _lump
-from astpe_mdao.vehicle.combustor import air_frozen_mach
 from astpe_mdao.vehicle.geometry import SEMParams, build_geometry
-from astpe_mdao.vehicle.inlet import R_AIR, InletGeometry, inlet_flow
 
 #: Standard gravity for the specific impulse, m/s^2 (CGPM 1901; NIST SP 330).
 G0 = 9.80665
@@ -115,7 +115,7 @@ class CombustorEntryComp(om.ExplicitComponent):
     combustor's constant part, then the combustor's expansion. The injector sits
     ``injector_station`` behind the combustor entrance (the end of the isolator). The Mach
     number is re-evaluated for the mechanism's air at the throat's T and u
-    (:func:`~astpe_mdao.vehicle.combustor.air_frozen_mach`).
+    (:func:`~astpe_mdao.propulsion.combustor.air_frozen_mach`).
     """
 
     def initialize(self):

@@ -1,4 +1,4 @@
-"""OpenMDAO components of the UCDA multi-ramp inlet (physics in :mod:`astpe_mdao.vehicle.inlet`).
+"""OpenMDAO components of the UCDA multi-ramp inlet (physics in :mod:`astpe_mdao.propulsion.inlet`).
 
 ``InletGeometryComp`` sizes the shock-on-lip geometry at the design Mach number;
 ``InletFlowComp`` evaluates spillage, the cowl-plane state and the isolator-entrance state at the
@@ -8,7 +8,7 @@ flight condition. ``Inlet`` groups the two. Partials are complex step (DESIGN.md
 import numpy as np
 import openmdao.api as om
 
-from astpe_mdao.vehicle.inlet import R_AIR, InletGeometry, inlet_flow, inlet_geometry
+from astpe_mdao.propulsion.inlet import R_AIR, InletGeometry, inlet_flow, inlet_geometry
 
 
 class InletGeometryComp(om.ExplicitComponent):

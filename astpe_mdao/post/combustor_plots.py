@@ -9,7 +9,7 @@ def combustor_profiles(case, values, path):
     """Re-solve the combustor at the run's final inputs and plot its profiles."""
     from astpe_mdao.case import INPUTS, combustor_spec
     from astpe_mdao.chemistry.mechanism import load_mechanism
-    from astpe_mdao.vehicle.combustor import run_combustor
+    from astpe_mdao.propulsion.combustor import run_combustor
 
     c = case.vehicle.combustor
     v = {}

@@ -11,9 +11,9 @@ def nozzle_pressure_contours(result, path, levels=24, length_label="h"):
     Parameters
     ----------
     result : SernFlow, NozzleFlow or WallNozzleFlow
-        From :func:`~astpe_mdao.vehicle.nozzle.sern.sern_flow`, or the symmetric nozzles of
-        :func:`~astpe_mdao.vehicle.nozzle.moc.minimum_length_nozzle` and
-        :func:`~astpe_mdao.vehicle.nozzle.analysis.wall_nozzle_flow` (real-valued; their net
+        From :func:`~astpe_mdao.propulsion.nozzle.sern.sern_flow`, or the symmetric nozzles of
+        :func:`~astpe_mdao.propulsion.nozzle.moc.minimum_length_nozzle` and
+        :func:`~astpe_mdao.propulsion.nozzle.analysis.wall_nozzle_flow` (real-valued; their net
         points are triangulated by Delaunay, cut at the wall).
     path : str or Path
         Output image file (format from the suffix, e.g. ``.png``).

@@ -23,7 +23,7 @@ def _design(case, values):
     else from the case (a failed analysis has no values, but its design is valid: the case
     loader checked it), so the plots are drawn in both cases.
     """
-    from astpe_mdao.vehicle.inlet import inlet_geometry
+    from astpe_mdao.propulsion.inlet import inlet_geometry
 
     inl = case.vehicle.inlet
     d = {
@@ -98,7 +98,7 @@ def inlet_off_design(case, values, path):
     points where the inlet unstarts or the model does not apply are left out and counted.
     """
     from astpe_mdao.atmosphere import atmosphere
-    from astpe_mdao.vehicle.inlet import inlet_flow
+    from astpe_mdao.propulsion.inlet import inlet_flow
 
     plt = _plt()
     inl = case.vehicle.inlet

@@ -26,7 +26,7 @@ in /work/shared/reference/atmosphere_thermal_structure.md section 3.1 (status ma
   :data:`MANGLER_TURBULENT` for the derivation of the turbulent value used here.
 
 Thermodynamic model (documented approximation, not equilibrium air): calorically perfect air,
-gamma = 1.4, R = 287.05287 J/(kg K) (:data:`astpe_mdao.vehicle.inlet.R_AIR`), c_p = gamma R /
+gamma = 1.4, R = 287.05287 J/(kg K) (:data:`astpe_mdao.propulsion.inlet.R_AIR`), c_p = gamma R /
 (gamma - 1), Pr = 0.72 (the :mod:`astpe_mdao.vehicle.viscous` default), Sutherland viscosity with
 the US Standard Atmosphere 1976 constants (eq. 51). The stagnation state behind the bow shock is
 the perfect-gas normal shock (NACA 1135 eqs. 93-99, :func:`astpe_mdao.gasdynamics.normal_shock`)
@@ -64,7 +64,7 @@ from astpe_mdao.gasdynamics import (
     prandtl_meyer_inverse,
     taylor_maccoll,
 )
-from astpe_mdao.vehicle.inlet import R_AIR
+from astpe_mdao.propulsion.inlet import R_AIR
 from astpe_mdao.vehicle.viscous import eckert, sutherland_viscosity
 
 GAMMA_AIR = 1.4

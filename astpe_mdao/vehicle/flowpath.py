@@ -9,13 +9,13 @@ vanishes, so gauge and absolute pressures give the same total force; the base is
   underside, the outboard lower surface, the upper surface -- except the nozzle ramp and flap
   under the engine, which the exhaust wets.
 * **Inlet (internal)**: the walls between the cowl plane (the segment from the lip normal to the
-  last ramp, :func:`astpe_mdao.vehicle.inlet.inlet_flow`) and the isolator entrance (throat),
+  last ramp, :func:`astpe_mdao.propulsion.inlet.inlet_flow`) and the isolator entrance (throat),
   by the control-volume momentum balance :func:`inlet_internal_loads`.
 * **Engine internal**: the isolator and combustor walls from the throat to the combustor exit,
   by the momentum balance of the quasi-one-dimensional duct, :func:`duct_loads`.
 * **Nozzle**: the aftbody ramp and flap (``delta``) and the inner surface of the cowl extension,
   by integrating the wall pressures of the planar method of characteristics
-  (:func:`astpe_mdao.vehicle.nozzle.sern.sern_flow`), :func:`nozzle_loads`.
+  (:func:`astpe_mdao.propulsion.nozzle.sern.sern_flow`), :func:`nozzle_loads`.
 
 Thrust is bookkept separately by stream-thrust accounting (Heiser, W. H. and Pratt, D. T.,
 *Hypersonic Airbreathing Propulsion*, AIAA, 1994, sec. 4.2): the uninstalled thrust is the gauge
@@ -40,8 +40,8 @@ from astpe_mdao.csmath import cs_where, real, scalar_root
 from astpe_mdao.errors import InletUnstartError, NozzleShockError
 from astpe_mdao.gasdynamics import normal_shock, oblique_shock
 from astpe_mdao.gasdynamics.expansion import prandtl_meyer, prandtl_meyer_inverse
+from astpe_mdao.propulsion.nozzle.sern import sern_flow
 from astpe_mdao.vehicle.aero import _lump
-from astpe_mdao.vehicle.nozzle.sern import sern_flow
 from astpe_mdao.vehicle.viscous import panel_friction
 
 
@@ -78,7 +78,7 @@ def cowl_plane(g):
     length, (x_c, z_c), (e_x, e_z) : scalar, centroid, unit flow direction
         The segment from the lip normal to the last ramp surface (its length per unit span),
         its midpoint, and the direction of the last ramp surface (the stream-thrust averaged
-        flow direction of :func:`~astpe_mdao.vehicle.inlet.inlet_flow`).
+        flow direction of :func:`~astpe_mdao.propulsion.inlet.inlet_flow`).
     """
     p = g.params
     theta = p.wedge_angle + np.sum(p.ramp_angles)
@@ -106,7 +106,7 @@ def inlet_internal_loads(g, flow, width, p_inf, x_ref, z_ref=0.0, gamma=1.4, R=2
     ----------
     g : SEMGeometry
     flow : InletFlow
-        From :func:`~astpe_mdao.vehicle.inlet.inlet_flow` (``mdot`` per unit span).
+        From :func:`~astpe_mdao.propulsion.inlet.inlet_flow` (``mdot`` per unit span).
     width : scalar
         Engine (capture) width, m.
     p_inf, x_ref, z_ref, gamma, R : scalar
@@ -211,7 +211,7 @@ def external_pressure_function(p_ref, mach_ref, gamma=1.4):
     """``p(theta)`` of the external stream under the cowl turned by a plume boundary at flow
     angle theta (rad; theta < 0 turns the boundary into the stream: an oblique shock of
     deflection -theta, the tangent-wedge pressure; theta > 0: a Prandtl-Meyer expansion), for
-    the free boundary of :func:`~astpe_mdao.vehicle.nozzle.sern.sern_flow`.
+    the free boundary of :func:`~astpe_mdao.propulsion.nozzle.sern.sern_flow`.
 
     The stream at the cowl trailing edge (``p_ref``, ``mach_ref``) flows along the cowl. Scalar
     and complex-safe: the weak wave angle solves tan(theta) = 2 cot(beta) (M^2 sin^2 beta - 1) /
@@ -266,7 +266,7 @@ def nozzle_loads(g, delta, p_c, mach_c, T_c, gamma_c, p_ext_ref, mach_ext, p_inf
                  z_ref=0.0, gamma_air=1.4, n=12, n_wall=41, x_nodes=None, viscous=None):
     """Nozzle ramp, flap and cowl loads from the combustor exit state by the planar MOC.
 
-    The SERN of :func:`~astpe_mdao.vehicle.nozzle.sern.sern_flow` is built from the SEM: entry
+    The SERN of :func:`~astpe_mdao.propulsion.nozzle.sern.sern_flow` is built from the SEM: entry
     at the combustor exit (height h_e = throat height x combustor area ratio, uniform frozen
     state ``p_c``, ``mach_c``, ``gamma_c``), the ramp from (x_combustor_exit, z_body_exit) at
     ``nozzle_ramp_angle`` to the hinge, the flap of ``flap_chord`` at ``nozzle_ramp_angle -

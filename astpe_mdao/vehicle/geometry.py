@@ -11,7 +11,7 @@ Parts, in flow order along the lower keel line:
   length ``forebody_length``. Its flat centre strip of width ``inner_span`` is the first
   compression ramp of the inlet (wedge angle ``theta``) and the engine module has that width.
 * **Inlet**: the forebody wedge and ``ramp_angles`` form the planar shock-on-lip inlet of
-  :mod:`astpe_mdao.vehicle.inlet` at ``design_mach``. The inlet geometry is linear in its capture
+  :mod:`astpe_mdao.propulsion.inlet` at ``design_mach``. The inlet geometry is linear in its capture
   height, so the capture height follows from the forebody length (the first ramp ends where the
   forebody ends). External surfaces: the ramps up to the cowl lip; the cowl underside (thickness
   ``cowl_thickness``, parallel to the body axis) from the lip to the cowl trailing edge.
@@ -42,7 +42,7 @@ import numpy as np
 
 from astpe_mdao.csmath import cs_where, real
 from astpe_mdao.errors import GeometryError
-from astpe_mdao.vehicle.inlet import inlet_geometry
+from astpe_mdao.propulsion.inlet import inlet_geometry
 from astpe_mdao.vehicle.waverider.vwa import _lower as _vwa_lower
 from astpe_mdao.vehicle.waverider.vwa import (
     vwa_halfspan,
@@ -356,7 +356,7 @@ def forebody_inlet(design_mach, wedge_angle, ramp_angles, forebody_length, gamma
     The forebody's two-dimensional centre flow (the flat strip of a variable wedge-angle
     waverider, or the planar osculating planes of an osculating-cone one) is the wedge flow of
     ``wedge_angle`` from the nose; the planar ``ramp_angles`` follow from the forebody end. The
-    shock-on-lip geometry of :func:`astpe_mdao.vehicle.inlet.inlet_geometry` is linear in the
+    shock-on-lip geometry of :func:`astpe_mdao.propulsion.inlet.inlet_geometry` is linear in the
     capture height, so it is built at unit capture height and scaled until its first ramp ends
     at ``forebody_length``.
 
@@ -369,7 +369,7 @@ def forebody_inlet(design_mach, wedge_angle, ramp_angles, forebody_length, gamma
     Raises
     ------
     InletUnstartError, GeometryError
-        As :func:`~astpe_mdao.vehicle.inlet.inlet_geometry`.
+        As :func:`~astpe_mdao.propulsion.inlet.inlet_geometry`.
     """
     ramps = np.concatenate([np.atleast_1d(wedge_angle), np.atleast_1d(ramp_angles)])
     unit = inlet_geometry(design_mach, ramps, 1.0, gamma=gamma)

@@ -6,7 +6,7 @@ import openmdao.api as om
 import pytest
 
 from astpe_mdao.components.combustor import Combustor
-from astpe_mdao.vehicle.combustor import CombustorSpec, run_combustor
+from astpe_mdao.propulsion.combustor import CombustorSpec, run_combustor
 
 SPEC = CombustorSpec(mechanism="jachimowski_h2air_9sp.yaml", fuel="H2", constant_length=0.2,
                      expanding_length=0.3, injector_x=0.02, mixing_length=0.2)

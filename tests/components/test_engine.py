@@ -107,7 +107,7 @@ def test_total_derivatives_match_central_differences(prob):
 
 
 def test_thermal_choking_is_a_named_analysis_error(prob):
-    from astpe_mdao.vehicle.combustor import ThermalChokeError
+    from astpe_mdao.propulsion.combustor import ThermalChokeError
 
     phi = prob.get_val("phi").copy()
     prob.set_val("phi", 0.8)

@@ -6,7 +6,7 @@ import pytest
 from openmdao.utils.assert_utils import assert_check_partials, assert_check_totals
 
 from astpe_mdao.components.inlet import Inlet, InletFlowComp, InletGeometryComp
-from astpe_mdao.vehicle.inlet import inlet_flow, inlet_geometry
+from astpe_mdao.propulsion.inlet import inlet_flow, inlet_geometry
 
 RAMPS = np.radians([5.0, 6.0, 7.0])
 

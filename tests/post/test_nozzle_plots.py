@@ -3,7 +3,7 @@
 import pytest
 
 from astpe_mdao.post.nozzle_plots import nozzle_pressure_contours
-from astpe_mdao.vehicle.nozzle.moc import minimum_length_nozzle
+from astpe_mdao.propulsion.nozzle.moc import minimum_length_nozzle
 
 
 @pytest.mark.parametrize("radius", [None, 1.0])

@@ -7,10 +7,10 @@ import pytest
 from astpe_mdao.case import load_case, sem_params
 from astpe_mdao.errors import InletUnstartError
 from astpe_mdao.gasdynamics import oblique_shock
+from astpe_mdao.propulsion.inlet import R_AIR, InletGeometry, inlet_flow
+from astpe_mdao.propulsion.nozzle.moc import line_fluxes
 from astpe_mdao.vehicle import flowpath as fp
 from astpe_mdao.vehicle.geometry import build_geometry
-from astpe_mdao.vehicle.inlet import R_AIR, InletGeometry, inlet_flow
-from astpe_mdao.vehicle.nozzle.moc import line_fluxes
 
 #: Combustor exit and external state of the SEM baseline at its design point (rounded values of
 #: ``astpe run cases/sem_baseline.toml``); fixed inputs for the nozzle tests.

@@ -33,7 +33,7 @@ Aerodynamics (strip theory, [U] model choice following the note section 1.4)
 -------------------------------------------------------------------------
 Each point of the outer lower surface carries the pressure of a planar wedge flow at its local
 streamwise slope theta_l(eta) plus the angle of attack alpha (nose-up alpha increases the
-deflection, as for the inlet ramps of :mod:`astpe_mdao.vehicle.inlet`): the exact weak oblique
+deflection, as for the inlet ramps of :mod:`astpe_mdao.propulsion.inlet`): the exact weak oblique
 shock (NACA Report 1135 eqs. 138, 150) for a positive deflection, a Prandtl-Meyer expansion from
 the freestream (NACA 1135 eq. 171 and the isentropic pressure ratio, eq. 44) for a negative one.
 The inner strip carries Cp(theta + alpha). The upper (freestream) surface has no streamwise slope,

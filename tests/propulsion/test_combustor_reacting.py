@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from astpe_mdao.chemistry.mechanism import load_mechanism
-from astpe_mdao.vehicle import mixing
-from astpe_mdao.vehicle.combustor import (
+from astpe_mdao.propulsion import mixing
+from astpe_mdao.propulsion.combustor import (
     R_U,
     Duct,
     MassAddition,
@@ -74,7 +74,7 @@ def test_cold_entry_does_not_ignite(setup):
 
 
 def test_chain_rule_jacobian_is_the_complex_step_jacobian(setup):
-    from astpe_mdao.vehicle.combustor import combustor_jacobian, rhs
+    from astpe_mdao.propulsion.combustor import combustor_jacobian, rhs
 
     gas, names, Y, Yf = setup
     duct = Duct(np.array([0.0, 1.0]), np.array([0.05, 0.08]), 0.1)

@@ -12,7 +12,7 @@ import pytest
 
 from astpe_mdao.gasdynamics.expansion import prandtl_meyer
 from astpe_mdao.gasdynamics.isentropic_flow import area_ratio
-from astpe_mdao.vehicle.nozzle import line_fluxes, minimum_length_nozzle, truncate_nozzle
+from astpe_mdao.propulsion.nozzle import line_fluxes, minimum_length_nozzle, truncate_nozzle
 
 H = 1e-30
 

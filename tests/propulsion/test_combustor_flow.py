@@ -1,4 +1,4 @@
-"""Quasi-1-D combustor equations (astpe_mdao.vehicle.combustor) in their non-reacting limits.
+"""Quasi-1-D combustor equations (astpe_mdao.propulsion.combustor) in their non-reacting limits.
 
 Shapiro, *The Dynamics and Thermodynamics of Compressible Fluid Flow* (1953), ch. 8: generalised
 one-dimensional flow with its three classical limits, each with an exact closed form:
@@ -13,7 +13,7 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 from astpe_mdao.gasdynamics import area_ratio, mach_from_area_ratio
-from astpe_mdao.vehicle.combustor import (
+from astpe_mdao.propulsion.combustor import (
     Duct,
     MassAddition,
     PerfectGas,
@@ -128,7 +128,7 @@ def test_mixture_gas_matches_cantera():
     import cantera as ct
 
     from astpe_mdao.chemistry.mechanism import load_mechanism
-    from astpe_mdao.vehicle.combustor import MixtureGas
+    from astpe_mdao.propulsion.combustor import MixtureGas
 
     gas = MixtureGas(load_mechanism("h2o2.yaml"))
     sol = ct.Solution("h2o2.yaml")

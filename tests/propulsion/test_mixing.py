@@ -1,4 +1,4 @@
-"""Mixing profiles (astpe_mdao.vehicle.mixing): the properties the reconstruction guarantees.
+"""Mixing profiles (astpe_mdao.propulsion.mixing): the properties the reconstruction guarantees.
 
 The reconstructed Rogers form (waverider_and_mixing.md section 2.3) is tested only for its
 derived properties, not for published numbers (none could be retrieved): eta(0) = 0, monotone,
@@ -9,7 +9,7 @@ reference tabulates (0.483 / 0.605 / 0.798 / 0.888 / 0.971 at s = 0.05 / 0.1 / 0
 import numpy as np
 import pytest
 
-from astpe_mdao.vehicle import mixing
+from astpe_mdao.propulsion import mixing
 
 
 def test_rogers_properties():
@@ -48,7 +48,7 @@ def test_complex_step(fun):
 def test_profile_pieces_are_the_curve_between_its_kinks(name, angle):
     """Each interval's branch-free slope equals the profile's slope inside the interval, and the
     profile's slope jumps at each listed kink (so the combustor's segment breaks are real)."""
-    from astpe_mdao.vehicle.mixing import profile
+    from astpe_mdao.propulsion.mixing import profile
 
     prof = profile(name, angle)
     bp = (0.0, *prof.kinks, 1.0)

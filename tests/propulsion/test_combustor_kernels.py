@@ -1,5 +1,5 @@
-"""The compiled combustor RHS and Jacobian (vehicle/combustor_kernels.py) equal the numpy
-reference functions of vehicle/combustor.py to rounding, in real and complex arithmetic, and a
+"""The compiled combustor RHS and Jacobian (propulsion/combustor_kernels.py) equal the numpy
+reference functions of propulsion/combustor.py to rounding, in real and complex arithmetic, and a
 whole solve gives the same result either way."""
 
 import numpy as np
@@ -7,8 +7,8 @@ import pytest
 
 from astpe_mdao.chemistry.compiled import kernel_data
 from astpe_mdao.chemistry.mechanism import load_mechanism
-from astpe_mdao.vehicle import combustor_kernels as ck
-from astpe_mdao.vehicle.combustor import (
+from astpe_mdao.propulsion import combustor_kernels as ck
+from astpe_mdao.propulsion.combustor import (
     Duct,
     MassAddition,
     MixtureGas,
@@ -17,7 +17,7 @@ from astpe_mdao.vehicle.combustor import (
     combustor_jacobian,
     rhs,
 )
-from astpe_mdao.vehicle.mixing import profile
+from astpe_mdao.propulsion.mixing import profile
 
 
 @pytest.fixture(scope="module", params=["jachimowski_h2air_9sp.yaml", "kundu_jeta.yaml"])
@@ -83,7 +83,7 @@ def test_complex_run_carries_the_perturbation(case):
 
 
 def test_frozen_mach_equals_the_numpy_function(case):
-    from astpe_mdao.vehicle.combustor import frozen_mach
+    from astpe_mdao.propulsion.combustor import frozen_mach
 
     gas, y, *_ = case
     kd = kernel_data(gas.mech)
@@ -92,12 +92,12 @@ def test_frozen_mach_equals_the_numpy_function(case):
 
 
 def test_solve_is_the_same_with_the_numpy_functions():
-    from astpe_mdao.vehicle.combustor import CombustorSpec, run_combustor
+    from astpe_mdao.propulsion.combustor import CombustorSpec, run_combustor
 
     spec = CombustorSpec(mechanism="jachimowski_h2air_9sp.yaml", fuel="H2", constant_length=0.2,
                          expanding_length=0.3, injector_x=0.02, mixing_length=0.2)
     r = run_combustor(spec, 1e5, 1200.0, 2.5, 0.4, 1.5, n_out=11)
-    import astpe_mdao.vehicle.combustor as cb
+    import astpe_mdao.propulsion.combustor as cb
 
     orig = cb.solve_combustor
     try:

@@ -120,7 +120,7 @@ class Profile:
         expression each (no branches), ``len(kinks) + 1`` of them.
     codes : tuple of (int, float)
         The same slopes as codes for the compiled combustor kernels
-        (:func:`astpe_mdao.vehicle.combustor_kernels.profile_slope`): (0, -) zero, (1, c) the
+        (:func:`astpe_mdao.propulsion.combustor_kernels.profile_slope`): (0, -) zero, (1, c) the
         constant c, (2, -) the Rogers slope, (3, w) the Northam-Anderson log-law blend
         (1 - w) + w 0.176 / s.
     """

@@ -11,7 +11,7 @@ import pytest
 
 from astpe_mdao.errors import InletUnstartError
 from astpe_mdao.gasdynamics import isentropic, oblique_shock
-from astpe_mdao.vehicle.inlet import R_AIR, inlet_flow, inlet_geometry
+from astpe_mdao.propulsion.inlet import R_AIR, inlet_flow, inlet_geometry
 
 P_INF, T_INF = 1.8e3, 223.5
 RAMPS = np.radians([5.5, 5.5, 5.5])

@@ -34,7 +34,7 @@ import numpy as np
 from astpe_mdao.chemistry.mechanism import GAS_CONSTANT
 from astpe_mdao.csmath import cs_where, real
 from astpe_mdao.errors import AstpeAnalysisError
-from astpe_mdao.vehicle.inlet import R_AIR
+from astpe_mdao.propulsion.inlet import R_AIR
 
 #: Universal gas constant, J/(kmol K), the chemistry package's (Cantera's) value.
 R_U = GAS_CONSTANT
@@ -177,7 +177,7 @@ class MassAddition:
     ``kinks`` are the profile's slope discontinuities in (0, 1) and ``dpieces`` its slope on
     each interval between 0, the kinks and 1 as branch-free functions (default: ``dprofile`` on
     [0, 1]), and ``codes`` the same for the compiled kernels; see
-    :class:`astpe_mdao.vehicle.mixing.Profile`. ``piece`` binds the addition to
+    :class:`astpe_mdao.propulsion.mixing.Profile`. ``piece`` binds the addition to
     one interval (the solver does so per integration segment): ``rate`` then evaluates that
     interval's formula at any x (an analytic continuation, so the RHS of a segment is smooth up
     to and including its ends); -1 means no addition. ``None`` decides by x.
@@ -198,14 +198,14 @@ class MassAddition:
 
     @classmethod
     def with_profile(cls, x0, length, mdot, Y, T, u_axial, prof):
-        """An addition mixing by the :class:`~astpe_mdao.vehicle.mixing.Profile` ``prof``."""
+        """An addition mixing by the :class:`~astpe_mdao.propulsion.mixing.Profile` ``prof``."""
         return cls(x0, length, mdot, Y, T, u_axial, lambda s: prof.curve(s)[0],
                    lambda s: prof.curve(s)[1], tuple(prof.kinks), tuple(prof.slopes),
                    codes=tuple(prof.codes) or None)
 
     def code(self):
         """(code, constant) of the bound piece for the compiled kernels (``codes`` of
-        :class:`~astpe_mdao.vehicle.mixing.Profile`; (0, 0) when outside the mixing length), or
+        :class:`~astpe_mdao.propulsion.mixing.Profile`; (0, 0) when outside the mixing length), or
         None when the profile has no codes."""
         if self.piece is not None and self.piece < 0:
             return (0, 0.0)
@@ -525,7 +525,7 @@ def _pressure_mach(Ys, gas):
 
 class _CompiledSegment:
     """RHS, Jacobian and step attempt of one integration segment in sigma (x = a + span sigma),
-    evaluated by :mod:`astpe_mdao.vehicle.combustor_kernels` (everything complex128 in a
+    evaluated by :mod:`astpe_mdao.propulsion.combustor_kernels` (everything complex128 in a
     complex run). The additions' rates are computed in the kernels from their mixing-profile
     piece codes; an addition without codes (a custom profile function) has its rate computed
     here in Python, and then no compiled step attempt is offered."""
@@ -569,9 +569,9 @@ class _CompiledSegment:
         """(fun, jac, attempt, dfdt) for :func:`~astpe_mdao.chemistry.stiff.solve_stiff`.
 
         ``dfdt`` is the exact partial derivative in sigma (the duct's and the mixing profile's
-        x dependence, :func:`~astpe_mdao.vehicle.combustor_kernels.flow_jacobian`), so that the
+        x dependence, :func:`~astpe_mdao.propulsion.combustor_kernels.flow_jacobian`), so that the
         integrator does not difference f in sigma (None with Python-computed rates)."""
-        from astpe_mdao.vehicle import combustor_kernels as ck
+        from astpe_mdao.propulsion import combustor_kernels as ck
 
         dt, segf, Yadd, tail = self.dt, self.segf, self.Yadd, self.tail
 
@@ -703,7 +703,7 @@ def solve_combustor(
         Output stations (dense output, evenly spaced).
     numpy_only : bool
         Integrate the numpy :func:`rhs` and :func:`combustor_jacobian` instead of their compiled
-        equivalents (:mod:`astpe_mdao.vehicle.combustor_kernels`, used for a
+        equivalents (:mod:`astpe_mdao.propulsion.combustor_kernels`, used for a
         :class:`MixtureGas`); the two agree to rounding (tests), the compiled ones are ~20x
         faster.
 
@@ -750,7 +750,7 @@ def solve_combustor(
     compiled = isinstance(gas, MixtureGas) and not numpy_only
     if compiled:
         from astpe_mdao.chemistry.compiled import kernel_data
-        from astpe_mdao.vehicle.combustor_kernels import frozen_mach as _mach
+        from astpe_mdao.propulsion.combustor_kernels import frozen_mach as _mach
 
         kd = kernel_data(gas.mech)
         Wk = np.asarray(gas.mech.molecular_weights, float)
@@ -1067,7 +1067,7 @@ def run_combustor(spec, p_in, T_in, M_in, phi, area_ratio, mixing_length=None,
         ``combustion_efficiency`` refers to the main fuel only.
     """
     from astpe_mdao.chemistry.mechanism import load_mechanism
-    from astpe_mdao.vehicle import mixing
+    from astpe_mdao.propulsion import mixing
 
     mech = load_mechanism(spec.mechanism)
     gas = MixtureGas(mech)

@@ -12,7 +12,7 @@ import pytest
 
 from astpe_mdao.gasdynamics.expansion import prandtl_meyer, prandtl_meyer_inverse
 from astpe_mdao.gasdynamics.isentropic_flow import area_ratio, isentropic
-from astpe_mdao.vehicle.nozzle import (
+from astpe_mdao.propulsion.nozzle import (
     line_fluxes,
     minimum_length_nozzle,
     truncate_nozzle,
@@ -262,7 +262,7 @@ def test_a_wall_turning_the_flow_subsonic_is_a_named_analysis_error():
     import openmdao.api as om
 
     from astpe_mdao.errors import NozzleFlowError
-    from astpe_mdao.vehicle.nozzle import piecewise_linear_wall, wall_nozzle_flow
+    from astpe_mdao.propulsion.nozzle import piecewise_linear_wall, wall_nozzle_flow
 
     w = piecewise_linear_wall(np.array([0.0, 1.0, 1.5]),
                               np.array([1.0, 1.0 + np.tan(0.05),

@@ -29,7 +29,7 @@ import numpy as np
 from astpe_mdao.csmath import cs_arctan2, cs_interp, cs_where, real, result_dtype
 from astpe_mdao.errors import ConvergenceError, NozzleFlowError
 from astpe_mdao.gasdynamics.expansion import nu_max, prandtl_meyer, prandtl_meyer_inverse
-from astpe_mdao.vehicle.nozzle.moc import MOCMesh, _state, throat_fluxes, wall_axial_force
+from astpe_mdao.propulsion.nozzle.moc import MOCMesh, _state, throat_fluxes, wall_axial_force
 
 __all__ = ["WallNozzleFlow", "piecewise_linear_wall", "wall_nozzle_flow"]
 
@@ -162,7 +162,7 @@ def wall_nozzle_flow(wall, x_end, gamma=1.4, n=30, throat_height=1.0, mach_throa
         Uniform throat Mach number (>= 1).
     first_angle : scalar, optional
         Flow angle of the first fan characteristic, 0 < first_angle < arctan y'(0+); default half
-        a spacing, as in :func:`~astpe_mdao.vehicle.nozzle.moc.minimum_length_nozzle`.
+        a spacing, as in :func:`~astpe_mdao.propulsion.nozzle.moc.minimum_length_nozzle`.
     max_lines : int, optional
         Maximum number of C+ characteristics (guard against a wall that never ends).
 

@@ -15,7 +15,7 @@ lip the lower edge of the exhaust is a free boundary with the external flow unde
 
 Unit processes.
 
-* Entry and ramp corner: as :func:`~astpe_mdao.vehicle.nozzle.analysis.wall_nozzle_flow` with
+* Entry and ramp corner: as :func:`~astpe_mdao.propulsion.nozzle.analysis.wall_nozzle_flow` with
   ``mach_throat = mach_entry``: the entry flow is uniform up to the Mach line of the corner (the
   entry characteristic of the uniform flow), the corner fan has ``n`` C- characteristics with
   K+ = -nu(M_c) (Anderson 2003 secs. 11.5 and 11.7).
@@ -72,9 +72,10 @@ constant on the free boundary; k = kw is the ramp. Point (j, k) follows from (j 
 along C- and (j, k - 1) along C+; the net is marched along anti-diagonals 2 j + k = const
 (point by point in Python scalars, one Prandtl-Meyer inversion per anti-diagonal).
 
-Accuracy. The internal flow is that of :func:`~astpe_mdao.vehicle.nozzle.analysis.wall_nozzle_flow`
-(identical points). The net carries point states, so the mass flow across a line is first order
-in 1/n for a supersonic entry (about 2.3 % at n = 10, 0.55 % at n = 40 for M_c = 2.5).
+Accuracy. The internal flow is that of
+:func:`~astpe_mdao.propulsion.nozzle.analysis.wall_nozzle_flow` (identical points). The net carries
+point states, so the mass flow across a line is first order in 1/n for a supersonic entry (about
+2.3 % at n = 10, 0.55 % at n = 40 for M_c = 2.5).
 
 Non-dimensionalisation: lengths in the units of ``height`` (h), p by p0, forces per unit depth by
 p0 h, moments by p0 h^2, mass flows by rho0 a0 h (p0, rho0, a0: stagnation state of the exhaust).
@@ -93,8 +94,12 @@ import numpy as np
 from astpe_mdao.csmath import cs_arctan2, real, result_dtype, scalar_root
 from astpe_mdao.errors import NozzleFlowError, NozzleShockError
 from astpe_mdao.gasdynamics.expansion import nu_max, prandtl_meyer, prandtl_meyer_inverse
-from astpe_mdao.vehicle.nozzle.analysis import _wall_point, check_wall_start, piecewise_linear_wall
-from astpe_mdao.vehicle.nozzle.moc import _state, throat_fluxes
+from astpe_mdao.propulsion.nozzle.analysis import (
+    _wall_point,
+    check_wall_start,
+    piecewise_linear_wall,
+)
+from astpe_mdao.propulsion.nozzle.moc import _state, throat_fluxes
 
 __all__ = ["SernFlow", "SernMesh", "sern_flow", "straight_ramp"]
 
@@ -212,7 +217,7 @@ class SernFlow:
         Returns
         -------
         y, theta, mach : ndarray
-            For :func:`~astpe_mdao.vehicle.nozzle.moc.line_fluxes`.
+            For :func:`~astpe_mdao.propulsion.nozzle.moc.line_fluxes`.
         """
         m = self.mesh
         x_low = self.x_free[-1] if len(self.x_free) else self.x_cowl[-1]
@@ -267,7 +272,7 @@ def straight_ramp(ramp_angle, height=1.0):
 
 
 def _scalar_wall(x_points, y_points):
-    """:func:`~astpe_mdao.vehicle.nozzle.analysis.piecewise_linear_wall` evaluated in Python
+    """:func:`~astpe_mdao.propulsion.nozzle.analysis.piecewise_linear_wall` evaluated in Python
     arithmetic for a scalar x (the same operations, far less overhead in the wall unit process);
     any other x goes to the array version."""
     wall = piecewise_linear_wall(x_points, y_points)  # also checks the points

@@ -13,7 +13,7 @@ import pytest
 from astpe_mdao.errors import NozzleShockError
 from astpe_mdao.gasdynamics.isentropic_flow import isentropic
 from astpe_mdao.post.nozzle_plots import nozzle_pressure_contours
-from astpe_mdao.vehicle.nozzle import (
+from astpe_mdao.propulsion.nozzle import (
     line_fluxes,
     minimum_length_nozzle,
     sern_flow,

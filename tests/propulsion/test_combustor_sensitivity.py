@@ -44,8 +44,8 @@ import numpy as np
 import pytest
 
 from astpe_mdao.chemistry.mechanism import load_mechanism
-from astpe_mdao.vehicle import mixing
-from astpe_mdao.vehicle.combustor import (
+from astpe_mdao.propulsion import mixing
+from astpe_mdao.propulsion.combustor import (
     R_U,
     Duct,
     MassAddition,

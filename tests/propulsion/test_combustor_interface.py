@@ -1,9 +1,9 @@
-"""The inlet-combustor gas interface (astpe_mdao.vehicle.combustor.air_frozen_mach)."""
+"""The inlet-combustor gas interface (astpe_mdao.propulsion.combustor.air_frozen_mach)."""
 
 import numpy as np
 import pytest
 
-from astpe_mdao.vehicle.combustor import air_frozen_mach
+from astpe_mdao.propulsion.combustor import air_frozen_mach
 
 
 def test_cold_air_is_the_perfect_gas():

@@ -1,10 +1,10 @@
 """Compiled (numba) right-hand side and Jacobian of the quasi-1-D combustor, one state at a time.
 
-The same equations as :func:`astpe_mdao.vehicle.combustor.rhs` and
-:func:`~astpe_mdao.vehicle.combustor.combustor_jacobian` (see that module's docstring: AIAA
-2010-1122 eqs. 2-13, velocity form eq. 11), for a :class:`~astpe_mdao.vehicle.combustor.
+The same equations as :func:`astpe_mdao.propulsion.combustor.rhs` and
+:func:`~astpe_mdao.propulsion.combustor.combustor_jacobian` (see that module's docstring: AIAA
+2010-1122 eqs. 2-13, velocity form eq. 11), for a :class:`~astpe_mdao.propulsion.combustor.
 MixtureGas`, with the thermo and kinetics of :mod:`astpe_mdao.chemistry.compiled`. They are what
-:func:`~astpe_mdao.vehicle.combustor.solve_combustor` integrates; the numpy functions stay as the
+:func:`~astpe_mdao.propulsion.combustor.solve_combustor` integrates; the numpy functions stay as the
 readable (and batched) reference, and the tests hold the two to rounding.
 
 Complex-step safe: compiled for ``float64`` and ``complex128`` states and parameters, every
@@ -32,7 +32,7 @@ from numba import njit
 
 from astpe_mdao.chemistry.compiled import rates, thermo
 from astpe_mdao.chemistry.mechanism import GAS_CONSTANT as R_U
-from astpe_mdao.vehicle.mixing import ROGERS
+from astpe_mdao.propulsion.mixing import ROGERS
 
 
 @njit(cache=True, error_model="numpy")
@@ -306,7 +306,7 @@ def flow_jacobian(y, A, dA, P, radd, uadd, h0add, Yadd, cf, Tw, Prw, heat, S, lo
 
 @njit(cache=True, error_model="numpy")
 def rhs(y, A, dA, P, radd, uadd, h0add, Yadd, cf, Tw, Prw, heat, frozen, kd, Wk, c_min):
-    """d/dx of the state (the numpy :func:`~astpe_mdao.vehicle.combustor.rhs`)."""
+    """d/dx of the state (the numpy :func:`~astpe_mdao.propulsion.combustor.rhs`)."""
     K = Wk.shape[0]
     S, _, _, _ = _production(y[2], y[0], y[3:], Wk, kd, c_min, frozen, False)
     out = np.empty(K + 3, dtype=y.dtype)
@@ -318,7 +318,7 @@ def rhs(y, A, dA, P, radd, uadd, h0add, Yadd, cf, Tw, Prw, heat, frozen, kd, Wk,
 @njit(cache=True, error_model="numpy")
 def jacobian(y, A, dA, P, radd, uadd, h0add, Yadd, cf, Tw, Prw, heat, frozen, kd, Wk, c_min,
              complex_run):
-    """d(rhs)/dy (the numpy :func:`~astpe_mdao.vehicle.combustor.combustor_jacobian`).
+    """d(rhs)/dy (the numpy :func:`~astpe_mdao.propulsion.combustor.combustor_jacobian`).
 
     The flow part is :func:`flow_jacobian` (closed form), the chemistry part the analytic
     kinetics Jacobian by the chain rule. ``complex_run`` (the state or the parameters carry a
@@ -415,16 +415,16 @@ def frozen_mach(y, low, high, t_mid, Wk):
 # segf (dtype of the run): [a, span, width, h0, slope, x0, cf, T_wall, Pr]
 #   (height h = h0 + slope (x - x0); A = width h, dA/dx = width slope, P = 2 (width + h))
 # addp (n_add, 6): [x0, length, mdot, u_axial, h0_injectant, c]; addc (n_add,): piece code
-# (:class:`astpe_mdao.vehicle.mixing.Profile` codes) with c its constant.
+# (:class:`astpe_mdao.propulsion.mixing.Profile` codes) with c its constant.
 
-# Rogers constants (AIAA 2010-1122 eq. 14, Henry and Anderson), from astpe_mdao.vehicle.mixing
+# Rogers constants (AIAA 2010-1122 eq. 14, Henry and Anderson), from astpe_mdao.propulsion.mixing
 # (numba freezes module globals as compile-time constants).
 _RA, _RB, _RC, _RD, _RF = (ROGERS[k] for k in "abcdf")
 
 
 @njit(cache=True, error_model="numpy")
 def profile_slope(code, c, s):
-    """d eta/ds of a mixing-profile piece (codes of astpe_mdao.vehicle.mixing.Profile)."""
+    """d eta/ds of a mixing-profile piece (codes of astpe_mdao.propulsion.mixing.Profile)."""
     if code == 0:
         return 0.0 * s
     if code == 1:
