@@ -13,6 +13,7 @@ import numpy as np
 import openmdao.api as om
 
 from astpe_mdao.case import INPUTS, unavailable_inputs
+from astpe_mdao.constants import G0
 from astpe_mdao.model import build_model
 
 
@@ -174,9 +175,6 @@ def _jsonable(v):
         return x if math.isfinite(x) else None
     return [float(x) if math.isfinite(x) else None for x in a.reshape(-1)]
 
-
-#: Standard gravity, m/s^2 (CGPM 1901; NIST SP 330).
-G0 = 9.80665
 
 
 def control_sweep(prob, deltas):

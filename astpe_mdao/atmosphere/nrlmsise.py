@@ -63,9 +63,8 @@ from astpe_mdao.atmosphere.us76 import (
     sutherland,
     us76,
 )
+from astpe_mdao.constants import K_BOLTZMANN
 
-K_BOLTZMANN = 1.380649e-23
-"""Boltzmann constant [J/K] (CODATA 2018, exact)."""
 MSIS_TOP = 1000.0e3
 """Highest geometric altitude accepted [m] (NRLMSISE-00 is formulated up to the exosphere and
 validated to about 1000 km, Picone et al. 2002)."""

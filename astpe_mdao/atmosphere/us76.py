@@ -28,21 +28,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from astpe_mdao import csmath
+from astpe_mdao.constants import G0, R_AIR
+from astpe_mdao.constants import GAMMA_AIR as GAMMA
 from astpe_mdao.errors import AtmosphereRangeError
 
 # --- Defining constants (USSA76 Table 2 / Section 1.2; reference section 1.1 [V]) -------------
-G0 = 9.80665
-"""Sea-level gravitational acceleration g0 [m/s^2] (USSA76 Table 2)."""
+# g0 = 9.80665 m/s^2, R = R*/M0 = 8314.32 / 28.9644 = 287.053072 J/(kg K) and gamma = 1.4
+# (USSA76 Table 2 and eq. 50) are :data:`astpe_mdao.constants.G0`, ``R_AIR`` and ``GAMMA_AIR``.
 R0 = 6356766.0
 """Effective Earth radius r0 for H <-> z conversion [m] (USSA76 eq. 18)."""
-R_STAR = 8314.32
-"""Universal gas constant R* [J/(kmol K)] (USSA76 Table 2)."""
-M0 = 28.9644
-"""Sea-level mean molecular weight M0 [kg/kmol] (USSA76 Table 2)."""
-R_AIR = R_STAR / M0
-"""Specific gas constant R = R*/M0 = 287.05287 J/(kg K) (reference section 1.1)."""
-GAMMA = 1.4
-"""Ratio of specific heats used for the speed of sound (USSA76 eq. 50)."""
 SUTHERLAND_BETA = 1.458e-6
 """Sutherland constant beta [kg/(m s K^0.5)] (USSA76 eq. 51 / Table 2)."""
 SUTHERLAND_S = 110.4

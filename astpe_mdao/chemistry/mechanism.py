@@ -24,8 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-#: Universal gas constant [J/(kmol K)] (CODATA 2018 exact value, as ``cantera.gas_constant``).
-GAS_CONSTANT = 8314.46261815324
+from astpe_mdao.constants import GAS_CONSTANT  # [J/(kmol K)], CODATA 2018, as cantera's
 
 #: Standard pressure of the NASA-7 thermo data and of the equilibrium constants [Pa] (1 atm).
 P_STANDARD = 101325.0

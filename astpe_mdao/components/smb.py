@@ -12,8 +12,9 @@ eigen-solution carry the perturbation exactly (astpe_mdao.structure).
 import numpy as np
 import openmdao.api as om
 
+from astpe_mdao.constants import G0
 from astpe_mdao.structure.beam import free_free_modes, shapes_at
-from astpe_mdao.structure.loads import G0, beam_loads, envelope, mass_distribution
+from astpe_mdao.structure.loads import beam_loads, envelope, mass_distribution
 from astpe_mdao.structure.materials import material
 from astpe_mdao.structure.sections import section_properties
 from astpe_mdao.structure.sizing import size_skin

@@ -31,12 +31,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from astpe_mdao.constants import G0
 from astpe_mdao.csmath import cs_abs, cs_max, cs_min, real
 
 from . import _checks
-
-G0 = 9.80665
-"""Standard gravity, m/s^2 (CGPM 1901; ISO 80000-3)."""
 
 
 @dataclass(frozen=True)

@@ -26,11 +26,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from astpe_mdao.constants import G0
 from astpe_mdao.csmath import cs_abs, cs_max, real, result_dtype
 from astpe_mdao.errors import SizingError
 
 from . import _checks
-from .loads import G0, Envelope, MassDistribution, beam_loads, envelope, mass_distribution
+from .loads import Envelope, MassDistribution, beam_loads, envelope, mass_distribution
 from .materials import Material
 from .sections import SectionProperties, section_properties, unit_thickness_properties
 

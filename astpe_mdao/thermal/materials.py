@@ -35,10 +35,8 @@ from importlib import resources
 
 import numpy as np
 
+from astpe_mdao.constants import SIGMA_SB as SIGMA
 from astpe_mdao.csmath import cs_interp
-
-SIGMA = 5.670374419e-8
-"""Stefan-Boltzmann constant, W/(m^2 K^4) (CODATA 2018, exact from the SI defining constants)."""
 
 _LB = 0.45359237  # kg per lb (exact, international pound)
 _FT = 0.3048  # m per ft (exact)
