@@ -14,9 +14,9 @@ import numpy as np
 import openmdao.api as om
 
 from astpe_mdao.components.ucda import add_sem_inputs, sem_from_inputs
-from astpe_mdao.constants import G0
+from astpe_mdao.constants import G0, R_AIR
 from astpe_mdao.propulsion.combustor import air_frozen_mach
-from astpe_mdao.propulsion.inlet import R_AIR, InletGeometry, inlet_flow
+from astpe_mdao.propulsion.inlet import InletGeometry, inlet_flow
 from astpe_mdao.vehicle import flowpath as fp
 from astpe_mdao.vehicle.aero import _lump
 from astpe_mdao.vehicle.geometry import SEMParams, build_geometry

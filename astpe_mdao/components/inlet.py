@@ -8,7 +8,8 @@ flight condition. ``Inlet`` groups the two. Partials are complex step (DESIGN.md
 import numpy as np
 import openmdao.api as om
 
-from astpe_mdao.propulsion.inlet import R_AIR, InletGeometry, inlet_flow, inlet_geometry
+from astpe_mdao.constants import R_AIR
+from astpe_mdao.propulsion.inlet import InletGeometry, inlet_flow, inlet_geometry
 
 
 class InletGeometryComp(om.ExplicitComponent):

@@ -32,9 +32,9 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from astpe_mdao.chemistry.mechanism import GAS_CONSTANT
+from astpe_mdao.constants import R_AIR
 from astpe_mdao.csmath import cs_where, real
 from astpe_mdao.errors import AstpeAnalysisError
-from astpe_mdao.propulsion.inlet import R_AIR
 
 #: Universal gas constant, J/(kmol K), the chemistry package's (Cantera's) value.
 R_U = GAS_CONSTANT

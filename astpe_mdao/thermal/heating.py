@@ -26,9 +26,10 @@ in /work/shared/reference/atmosphere_thermal_structure.md section 3.1 (status ma
   :data:`MANGLER_TURBULENT` for the derivation of the turbulent value used here.
 
 Thermodynamic model (documented approximation, not equilibrium air): calorically perfect air,
-gamma = 1.4, R = 287.05287 J/(kg K) (:data:`astpe_mdao.propulsion.inlet.R_AIR`), c_p = gamma R /
-(gamma - 1), Pr = 0.72 (the :mod:`astpe_mdao.vehicle.viscous` default), Sutherland viscosity with
-the US Standard Atmosphere 1976 constants (eq. 51). The stagnation state behind the bow shock is
+gamma = 1.4, R = 287.053072 J/(kg K) (US76 R*/M0), c_p = gamma R / (gamma - 1) = 1004.686
+J/(kg K) (:data:`astpe_mdao.constants.GAMMA_AIR`, ``R_AIR``, ``CP_AIR``), Pr = 0.72 (the
+:mod:`astpe_mdao.vehicle.viscous` default), Sutherland viscosity with the US Standard Atmosphere
+1976 constants (eq. 51). The stagnation state behind the bow shock is
 the perfect-gas normal shock (NACA 1135 eqs. 93-99, :func:`astpe_mdao.gasdynamics.normal_shock`)
 followed by isentropic compression, so h_0e = c_p T_0 and there is no dissociation (h_D = 0
 unless given). Above about Mach 10 in flight this overestimates the edge temperature (real air
@@ -56,6 +57,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from astpe_mdao.atmosphere import us76
+from astpe_mdao.constants import CP_AIR, GAMMA_AIR, R_AIR
 from astpe_mdao.csmath import cs_max, cs_min, real, result_dtype
 from astpe_mdao.gasdynamics import (
     normal_shock,
@@ -64,13 +66,8 @@ from astpe_mdao.gasdynamics import (
     prandtl_meyer_inverse,
     taylor_maccoll,
 )
-from astpe_mdao.propulsion.inlet import R_AIR
 from astpe_mdao.vehicle.viscous import eckert, sutherland_viscosity
 
-GAMMA_AIR = 1.4
-"""Ratio of specific heats of calorically perfect air."""
-CP_AIR = GAMMA_AIR * R_AIR / (GAMMA_AIR - 1.0)
-"""c_p = gamma R / (gamma - 1) = 1004.685 J/(kg K) (perfect gas, R from vehicle.inlet.R_AIR)."""
 PR_AIR = 0.72
 """Prandtl number (the value used by astpe_mdao.vehicle.viscous)."""
 SUTTON_GRAVES_K = 1.7415e-4

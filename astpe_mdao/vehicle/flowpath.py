@@ -36,6 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from astpe_mdao.constants import R_AIR
 from astpe_mdao.csmath import cs_where, real, scalar_root
 from astpe_mdao.errors import InletUnstartError, NozzleShockError
 from astpe_mdao.gasdynamics import normal_shock, oblique_shock
@@ -90,7 +91,7 @@ def cowl_plane(g):
     return s, (xc, -yc), (np.cos(theta), -np.sin(theta))
 
 
-def inlet_internal_loads(g, flow, width, p_inf, x_ref, z_ref=0.0, gamma=1.4, R=287.05287):
+def inlet_internal_loads(g, flow, width, p_inf, x_ref, z_ref=0.0, gamma=1.4, R=R_AIR):
     """Loads on the inlet's internal walls (cowl plane to throat) by the momentum balance.
 
     For the control volume bounded by the cowl plane (area A_c, uniform stream-thrust averaged

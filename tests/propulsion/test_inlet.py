@@ -9,9 +9,10 @@ against the control-volume momentum balance.
 import numpy as np
 import pytest
 
+from astpe_mdao.constants import R_AIR
 from astpe_mdao.errors import InletUnstartError
 from astpe_mdao.gasdynamics import isentropic, oblique_shock
-from astpe_mdao.propulsion.inlet import R_AIR, inlet_flow, inlet_geometry
+from astpe_mdao.propulsion.inlet import inlet_flow, inlet_geometry
 
 P_INF, T_INF = 1.8e3, 223.5
 RAMPS = np.radians([5.5, 5.5, 5.5])

@@ -2,8 +2,10 @@
 
 Formulas: /work/shared/reference/atmosphere_thermal_structure.md section 3.1. The hand values
 below were computed step by step with plain Python floats from those formulas (not with the
-module), constants: R = 287.05287 J/(kg K), gamma = 1.4, c_p = gamma R/(gamma-1) =
-1004.685045 J/(kg K), Pr = 0.72, Sutherland mu = 1.458e-6 T^1.5/(T + 110.4) (USSA76 eq. 51).
+module), constants: R = R*/M0 = 8314.32/28.9644 = 287.053072 J/(kg K) (US76), gamma = 1.4,
+c_p = gamma R/(gamma-1) = 1004.685752 J/(kg K), Pr = 0.72, Sutherland mu = 1.458e-6 T^1.5/(T +
+110.4) (USSA76 eq. 51). (The values were recomputed when R changed from 287.05287, ISO 2533's
+R*/28.96442, to the US76 value: a 7e-7 relative change, visible in the 7th to 8th digit.)
 """
 
 import numpy as np
@@ -12,7 +14,7 @@ import pytest
 from astpe_mdao.thermal import heating as ht
 
 H = 1e-30
-CP = 1004.685045
+CP = 1.4 * (8314.32 / 28.9644) / 0.4  # = 1004.685752 J/(kg K)
 
 
 def _cs(f, x):
@@ -33,7 +35,7 @@ def test_sutton_graves_shuttle_entry_like_point():
     """Shuttle-entry-like point: rho_inf = 8.283e-5 kg/m^3 (USSA76 near 70 km), V = 7000 m/s,
     R_n = 0.6 m. By hand: sqrt(rho/R_n) = sqrt(1.38050e-4) = 1.1749468e-2; V^3 = 3.43e11;
     q = 1.7415e-4 * 1.1749468e-2 * 3.43e11 = 7.018363e5 W/m^2 (70.2 W/cm^2).
-    Hot wall T_w = 1500 K, h0 = V^2/2 = 2.45e7 J/kg: 1 - 1004.685 * 1500 / 2.45e7 = 0.9384887,
+    Hot wall T_w = 1500 K, h0 = V^2/2 = 2.45e7 J/kg: 1 - 1004.686 * 1500 / 2.45e7 = 0.9384886,
     q = 6.586654e5 W/m^2.
     """
     assert ht.sutton_graves(8.283e-5, 7000.0, 0.6) == pytest.approx(7.018363e5, rel=1e-6)
@@ -53,12 +55,12 @@ def test_sutton_graves_shuttle_entry_like_point():
 # R_n = 0.1 m, T_w = 300 K.
 #   M_2 = sqrt((1 + 0.2 M^2) / (1.4 M^2 - 0.2)) = 0.39288983; p_2/p_1 = 1 + 2.8/2.4 (M^2-1) = 74.5
 #   p_e = p_02 = 1197 * 74.5 * (1 + 0.2 M_2^2)^3.5 = 99189.965 Pa
-#   T_0 = 226.5 (1 + 0.2 * 64) = 3125.7 K; rho_e = p_e / (R T_0) = 0.11054995 kg/m^3
-#   mu_e = mu(3125.7) = 7.8732951e-5 Pa s; rho_w = p_e / (R 300) = 1.1518199 kg/m^3
-#   mu_w = mu(300) = 1.8460015e-5 Pa s; du_e/dx = sqrt(2 (p_e - p_inf)/rho_e)/R_n = 13314.755 1/s
-#   h_0 = c_p T_0 = 3140344.0 J/kg; h_w = c_p 300 = 301405.51 J/kg
+#   T_0 = 226.5 (1 + 0.2 * 64) = 3125.7 K; rho_e = p_e / (R T_0) = 0.11054987 kg/m^3
+#   mu_e = mu(3125.7) = 7.8732951e-5 Pa s; rho_w = p_e / (R 300) = 1.1518191 kg/m^3
+#   mu_w = mu(300) = 1.8460015e-5 Pa s; du_e/dx = sqrt(2 (p_e - p_inf)/rho_e)/R_n = 13314.759 1/s
+#   h_0 = c_p T_0 = 3140346.3 J/kg; h_w = c_p 300 = 301405.73 J/kg
 #   q = 0.763 * 0.72^-0.6 (rho_e mu_e)^0.4 (rho_w mu_w)^0.1 sqrt(du_e/dx) (h_0 - h_w)
-#     = 9.819634e5 W/m^2; cylinder (0.570): 7.335769e5 W/m^2.
+#     = 9.819639e5 W/m^2; cylinder (0.570): 7.335773e5 W/m^2.
 FR = dict(mach=8.0, p_inf=1197.0, T_inf=226.5, R_n=0.1)
 
 
@@ -66,21 +68,21 @@ def test_fay_riddell_sphere_hand_calculation_with_intermediates():
     st = ht.stagnation_state(**FR)
     assert st.p_e == pytest.approx(99189.965, rel=1e-7)
     assert st.T_e == pytest.approx(3125.7, rel=1e-12)
-    assert st.rho_e == pytest.approx(0.11054995, rel=1e-7)
+    assert st.rho_e == pytest.approx(0.11054987, rel=1e-7)
     assert st.mu_e == pytest.approx(7.8732951e-5, rel=1e-7)
-    assert st.velocity_gradient == pytest.approx(13314.755, rel=1e-7)
-    assert st.h0 == pytest.approx(3140344.0, rel=1e-7)
-    assert ht.fay_riddell(T_w=300.0, **FR) == pytest.approx(9.819634e5, rel=1e-6)
-    assert ht.fay_riddell(T_w=300.0, two_d=True, **FR) == pytest.approx(7.335769e5, rel=1e-6)
+    assert st.velocity_gradient == pytest.approx(13314.759, rel=1e-7)
+    assert st.h0 == pytest.approx(3140346.3, rel=1e-7)
+    assert ht.fay_riddell(T_w=300.0, **FR) == pytest.approx(9.819639e5, rel=1e-6)
+    assert ht.fay_riddell(T_w=300.0, two_d=True, **FR) == pytest.approx(7.335773e5, rel=1e-6)
 
 
 def test_fay_riddell_agrees_with_sutton_graves():
     """Independent check: Sutton-Graves (fitted to equilibrium-air solutions, NASA TR R-376) at
-    the same point, rho_inf = 1197/(R 226.5) = 0.018410435 kg/m^3, V = 8 sqrt(1.4 R 226.5) =
-    2413.621 m/s, with the hot-wall factor 1 - h_w/h_0 gives 9.498203e5 W/m^2: 3.3 % below
+    the same point, rho_inf = 1197/(R 226.5) = 0.018410422 kg/m^3, V = 8 sqrt(1.4 R 226.5) =
+    2413.622 m/s, with the hot-wall factor 1 - h_w/h_0 gives 9.498209e5 W/m^2: 3.3 % below
     Fay-Riddell. Require agreement within 10 %."""
-    sg = ht.sutton_graves(0.018410435, 2413.621, 0.1, T_w=300.0, h0=3140344.0)
-    assert sg == pytest.approx(9.498203e5, rel=1e-5)
+    sg = ht.sutton_graves(0.018410422, 2413.622, 0.1, T_w=300.0, h0=3140346.3)
+    assert sg == pytest.approx(9.498209e5, rel=1e-5)
     assert ht.fay_riddell(T_w=300.0, **FR) == pytest.approx(sg, rel=0.10)
 
 
@@ -109,8 +111,8 @@ def test_hot_wall_factor_goes_to_zero_at_total_temperature():
     assert q[-1] == pytest.approx(0.0, abs=1e-9 * q[0])
     assert q[-2] < 2e-3 * q[0]
     # Acreage: q = 0 when the wall is at the adiabatic-wall temperature.
-    _, r = ht.acreage(1000.0, 220.0, 1784.0521916580806, 1.0, 1000.0, regime="laminar")
-    q_aw, _ = ht.acreage(1000.0, 220.0, 1784.0521916580806, 1.0, r.T_aw, regime="laminar")
+    _, r = ht.acreage(1000.0, 220.0, 1784.0528195257707, 1.0, 1000.0, regime="laminar")
+    q_aw, _ = ht.acreage(1000.0, 220.0, 1784.0528195257707, 1.0, r.T_aw, regime="laminar")
     assert abs(q_aw) < 1e-9
     np.testing.assert_allclose(ht.hot_wall_factor([0.0 + 300.0, 3000.0], CP * 3000.0),
                                [0.9, 0.0], atol=1e-12)
@@ -135,29 +137,29 @@ def test_swept_leading_edge_limits_and_hand_value():
 # --------------------------------------------------------------------------- acreage
 
 # Flat plate, hand calculation: p_e = 1000 Pa, T_e = 220 K, M_e = 6 (u_e = 6 sqrt(1.4 R 220) =
-# 1784.0522 m/s), x = 1 m, T_w = 1000 K.
+# 1784.0528 m/s), x = 1 m, T_w = 1000 K.
 #   T* = 220 (1 + 0.032 * 36 + 0.58 (1000/220 - 1)) = 925.84 K; rho* = 1000/(R T*) =
-#   3.7627223e-3 kg/m^3; mu* = mu(925.84) = 3.9637028e-5 Pa s; Re*_x = 169359.14
-#   laminar St* = 0.332 / sqrt(Re*) * 0.72^(-2/3) = 1.0042583e-3, T_aw = 220 (1 + sqrt(0.72) 7.2)
-#   = 1564.0686 K, q = rho* u_e c_p St* (T_aw - T_w) = 3820.4718 W/m^2
-#   turbulent St* = 0.0296 Re*^-0.2 * 0.72^(-2/3) = 3.3162072e-3, T_aw = 220 (1 + 0.72^(1/3)
-#   7.2) = 1639.7090 K, q = 14307.501 W/m^2
+#   3.7627196e-3 kg/m^3; mu* = mu(925.84) = 3.9637028e-5 Pa s; Re*_x = 169359.08
+#   laminar St* = 0.332 / sqrt(Re*) * 0.72^(-2/3) = 1.0042585e-3, T_aw = 220 (1 + sqrt(0.72) 7.2)
+#   = 1564.0686 K, q = rho* u_e c_p St* (T_aw - T_w) = 3820.4738 W/m^2
+#   turbulent St* = 0.0296 Re*^-0.2 * 0.72^(-2/3) = 3.3162074e-3, T_aw = 220 (1 + 0.72^(1/3)
+#   7.2) = 1639.7090 K, q = 14307.507 W/m^2
 #   Re_theta = 0.664 (rho_e u_e x / mu_e) / sqrt(Re*) = 3165.448, Re_theta/M_e = 527.6 > 250:
-#   turbulent at x = 1; transition at x_tr = (250 * 6 / 3165.448)^2 = 0.22454948 m.
-FP = dict(p_e=1000.0, T_e=220.0, u_e=1784.0521916580806, x=1.0, T_w=1000.0)
+#   turbulent at x = 1; transition at x_tr = (250 * 6 / 3165.448)^2 = 0.22454956 m.
+FP = dict(p_e=1000.0, T_e=220.0, u_e=1784.0528195257707, x=1.0, T_w=1000.0)
 
 
 def test_flat_plate_laminar_and_turbulent_stanton_numbers():
     q, r = ht.acreage(**FP, regime="laminar")
-    assert r.Re_x == pytest.approx(169359.14, rel=1e-7)
-    assert r.St == pytest.approx(1.0042583e-3, rel=1e-7)
-    assert q == pytest.approx(3820.4718, rel=1e-7)
+    assert r.Re_x == pytest.approx(169359.08, rel=1e-7)
+    assert r.St == pytest.approx(1.0042585e-3, rel=1e-7)
+    assert q == pytest.approx(3820.4738, rel=1e-7)
     assert r.laminar_fraction == 1.0
     # Reynolds analogy St / (c_f / 2) = Pr^-2/3 for both regimes.
     assert r.St / (0.5 * r.cf) == pytest.approx(0.72 ** (-2.0 / 3.0), rel=1e-12)
     q, r = ht.acreage(**FP, regime="turbulent")
-    assert r.St == pytest.approx(3.3162072e-3, rel=1e-7)
-    assert q == pytest.approx(14307.501, rel=1e-7)
+    assert r.St == pytest.approx(3.3162074e-3, rel=1e-7)
+    assert q == pytest.approx(14307.507, rel=1e-7)
     assert r.St / (0.5 * r.cf) == pytest.approx(0.72 ** (-2.0 / 3.0), rel=1e-12)
     # Wedge = plate formula with the given (post-shock) edge state.
     assert ht.acreage(**FP, geometry="wedge", regime="turbulent")[0] == pytest.approx(q)
@@ -167,8 +169,8 @@ def test_transition_criterion_and_laminar_fraction():
     x = np.array([0.05, 0.2, 0.3, 1.0])
     q, r = ht.acreage(**{**FP, "x": x})
     np.testing.assert_array_equal(r.turbulent, [False, False, True, True])
-    np.testing.assert_allclose(r.x_transition, 0.22454948, rtol=1e-7)
-    np.testing.assert_allclose(r.laminar_fraction, [1.0, 1.0, 0.22454948 / 0.3, 0.22454948],
+    np.testing.assert_allclose(r.x_transition, 0.22454956, rtol=1e-7)
+    np.testing.assert_allclose(r.laminar_fraction, [1.0, 1.0, 0.22454956 / 0.3, 0.22454956],
                                rtol=1e-7)
     # The regimes switch pointwise: auto equals the forced values on each side.
     ql, _ = ht.acreage(**{**FP, "x": x}, regime="laminar")
@@ -176,10 +178,10 @@ def test_transition_criterion_and_laminar_fraction():
     np.testing.assert_allclose(q, np.where(r.turbulent, qt, ql), rtol=1e-14)
     # A higher criterion moves transition aft as its square.
     _, r2 = ht.acreage(**{**FP, "x": x}, transition=500.0)
-    np.testing.assert_allclose(r2.x_transition, 4.0 * 0.22454948, rtol=1e-7)
+    np.testing.assert_allclose(r2.x_transition, 4.0 * 0.22454956, rtol=1e-7)
     # Cone: Re_theta smaller by sqrt(3), so transition 3 times further aft.
     _, rc = ht.acreage(**{**FP, "x": x}, geometry="cone")
-    np.testing.assert_allclose(rc.x_transition, 3.0 * 0.22454948, rtol=1e-7)
+    np.testing.assert_allclose(rc.x_transition, 3.0 * 0.22454956, rtol=1e-7)
 
 
 def test_mangler_factors_cone_over_plate():
@@ -287,7 +289,7 @@ def test_history_provider_edge_states():
     assert sf.p_e[1] > p_inf and sf.p_e[4] < p_inf
     wedge = ht.WedgeConeSurface([1.0], [0.12])(7.0, 30e3, 0.03)
     assert p_inf < sf.p_e[3] < wedge.p_e[0]
-    np.testing.assert_allclose(sf.rho_e, sf.p_e / (287.05287 * sf.T_e), rtol=1e-14)
+    np.testing.assert_allclose(sf.rho_e, sf.p_e / (8314.32 / 28.9644 * sf.T_e), rtol=1e-14)
 
 
 def test_complex_step_history_mach_and_tw():
@@ -361,7 +363,7 @@ def _freestream(alt):
 
 
 def _mach(V, T):
-    return V / np.sqrt(1.4 * 287.05287 * T)
+    return V / np.sqrt(1.4 * (8314.32 / 28.9644) * T)
 
 
 def _cantera_shock(p1, T1, V):

@@ -5,9 +5,10 @@ import numpy as np
 import pytest
 
 from astpe_mdao.case import load_case, sem_params
+from astpe_mdao.constants import R_AIR
 from astpe_mdao.errors import InletUnstartError
 from astpe_mdao.gasdynamics import oblique_shock
-from astpe_mdao.propulsion.inlet import R_AIR, InletGeometry, inlet_flow
+from astpe_mdao.propulsion.inlet import InletGeometry, inlet_flow
 from astpe_mdao.propulsion.nozzle.moc import line_fluxes
 from astpe_mdao.vehicle import flowpath as fp
 from astpe_mdao.vehicle.geometry import build_geometry

@@ -11,7 +11,7 @@ import pytest
 from astpe_mdao.vehicle import viscous as vc
 
 H = 1e-30
-R = 287.05287
+R = 8314.32 / 28.9644  # US76 R*/M0 = 287.053072 J/(kg K), the value of constants.R_AIR
 # Hand-computed point: p_e = 1000 Pa, T_e = 220 K, M_e = 6, T_w = 1000 K, x = 1 m.
 P_E, T_E, M_E, T_W, X = 1000.0, 220.0, 6.0, 1000.0, 1.0
 
@@ -41,9 +41,9 @@ def test_reference_temperature_forms():
 
 
 def test_hand_computed_laminar_and_turbulent_point():
-    # rho* = 1000 / (287.05287 * 925.84) = 3.76272e-3 kg/m^3
+    # rho* = 1000 / (287.053072 * 925.84) = 3.76272e-3 kg/m^3
     # mu* = 1.458e-6 * 925.84^1.5 / (925.84 + 110.4) = 3.96370e-5 Pa s
-    # u_e = 6 sqrt(1.4 * 287.05287 * 220) = 1784.05 m/s
+    # u_e = 6 sqrt(1.4 * 287.053072 * 220) = 1784.05 m/s
     # Re*_x = rho* u_e x / mu* = 1.69359e5
     # laminar:   cf* = 0.664 / sqrt(Re*) = 1.61348e-3, St* = 0.332 Re*^-1/2 0.72^-2/3 = 1.00426e-3
     # turbulent: cf* = 0.0592 Re*^-0.2 = 5.32795e-3, St* = 0.0296 Re*^-0.2 0.72^-2/3 = 3.31621e-3
