@@ -3,12 +3,12 @@
 Environment (PySAGAS is GPL-3.0: it is an external reference only, imported by this script and
 never by the ``astpe_mdao`` package; keep it out of the project venv)::
 
-    python3 -m venv /tmp/benchvenv
-    /tmp/benchvenv/bin/pip install -e "/path/to/astpe-mdao[bench]" hypysagas
-    /tmp/benchvenv/bin/python benchmarks/aero_pysagas.py
+    python3 -m venv ../benchvenv
+    ../benchvenv/bin/pip install -e ".[bench]" hypysagas
+    ../benchvenv/bin/python benchmarks/aero_pysagas.py
 
-(from the repository root: ``pip install -e ".[bench]" hypysagas``). Tested with hypysagas
-0.15.3 on numpy 2.4 / Python 3.11.
+(run from the repository root; the venv is a sibling of it, outside the repository). Tested
+with hypysagas 0.15.3 on numpy 2.4 / Python 3.11.
 
 What is compared, gamma = 1.4, Mach 5, 8 and 12, 2-D surfaces extruded over a unit span and
 triangulated for PySAGAS (two triangles per 2-D segment):

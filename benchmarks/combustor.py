@@ -41,7 +41,7 @@ The cases (chosen to ignite and burn without choking; see the printed Mach minim
   M0 2.5, phi 0.4, area ratio 1.5.
 * ``kundu``: the Kundu 1999 Jet-A mechanism ``kundu_jeta.yaml`` (16 species, 23 steps), C12H23
   fuel at 300 K and 300 m/s, air 23.3/76.7 % O2/N2 by mass (the mechanism has no Ar), entry
-  T0 1300 K, p0 1 bar, M0 2.5, phi 0.6, area ratio 2 (as ``/tmp/i3/jeta.py``).
+  T0 1300 K, p0 1 bar, M0 2.5, phi 0.6, area ratio 2.
 
 Both: duct 0.05 m high and 0.1 m wide, constant area 0-0.75 m then linearly expanding to the
 exit at 1.5 m; injector at 0.05 m; Rogers mixing profile (:func:`astpe_mdao.propulsion.mixing.

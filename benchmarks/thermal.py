@@ -4,7 +4,7 @@ Run with ``OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 python benchmarks/thermal.py
 is shared: every figure is the best of several runs).
 
 1. **conduction**: one patch over a 600 s heat pulse, 100 nodes, 600 steps
-   (``astpe_mdao.thermal.conduction.benchmark_case``), real and complex step; target <= 10 ms.
+   (:func:`benchmark_case`), real and complex step; target <= 10 ms.
    Peer: the same backward-Euler problem by ``scipy.linalg.solve_banded`` step by step (one
    Newton iteration loop on the radiation per step), the same answer to round-off.
 2. **size to limit**: 14 patches (28 points), 600 steps over a 1500 s pulse, the Figure 18 stack
@@ -18,9 +18,31 @@ import time
 import numpy as np
 import scipy.linalg
 
-from astpe_mdao.thermal.conduction import SIGMA, benchmark_case, solve_slab
+from astpe_mdao.thermal.conduction import SIGMA, Layer, solve_slab
 from astpe_mdao.thermal.pod_rsm import PODRSM, wedge_cone_field
 from astpe_mdao.thermal.sizing import Patch, TPSProblem, size_to_limit
+
+
+def benchmark_case(n_patches=1, complex_step=False):
+    """The issue's timing case: a 600 s heat pulse, 100 nodes, 600 steps.
+
+    Two layers (LI-900-like tile 0.05 m, 90 cells; RTV-like adhesive 0.5 mm, 9 cells; perfect
+    contact: 100 nodes) on an aluminium sink (2780 * 875 * 2 mm, Sec. 4.2 of the shared
+    reference) convecting to 300 K, emissivity 0.85, q = 1e5 sin(pi t / 600) W/m^2 over 600
+    steps of 1 s. With ``complex_step`` the tile thickness carries ``1e-30 i``.
+
+    Returns
+    -------
+    tuple
+        ``(args, kwargs)`` for :func:`~astpe_mdao.thermal.conduction.solve_slab`.
+    """
+    L = np.full(n_patches, 0.05) + (1e-30j if complex_step else 0.0)
+    layers = [Layer("tile", L, 0.05, 144.0, 1000.0, 90),
+              Layer("adhesive", 5e-4, 0.31, 1450.0, 1260.0, 9)]
+    t = np.linspace(0.0, 600.0, 601)
+    q = 1e5 * np.sin(np.pi * t / 600.0)
+    return (layers, t, q, 300.0), dict(emissivity=0.85,
+                                       back=("sink", 2780.0 * 875.0 * 2e-3, 10.0, 300.0))
 
 
 def best(f, n=5):

@@ -86,13 +86,15 @@ class MixtureGas:
     ``c_min`` [kmol/m^3] is the concentration below which fractional reaction orders are
     regularised (:func:`astpe_mdao.chemistry.kinetics.regularized_power`). The kinetics default
     (1e-20, where the rates match Cantera's down to chemically nothing) leaves C^f with slopes
-    ~f C^(f-1) of 1e11 and more as the fuel burns out, which the step-size control cannot
-    follow: on the Jet-A case (``cases/combustor_jeta.toml``, Kundu's fuel orders 0.25/1.5)
-    the march after the end of mixing took 2500 steps, 60 % of them rejected, and the exit
-    temperature scattered by 0.2 K between tolerances. With ``c_min`` = 1e-14 kmol/m^3 (a mole
-    fraction of ~3e-13 at 1 bar: chemically nothing as well) it takes 317 steps at rtol 1e-6
-    and the exit T agrees with the rtol-1e-8 solve to 3e-7 (2406.8653 K against 2406.8659 K;
-    c_min 1e-16, 1e-12 and 1e-10 give the same to 1e-6). Integer orders are not affected.
+    ~f C^(f-1) of 1e11 and more as the species vanish, which the step-size control cannot
+    follow. On the Jet-A case (``cases/combustor_jeta.toml``; the shipped ``kundu_jeta.yaml``
+    has the fractional orders C12H23 0.8 and N2 0.8 in step 1-J, H2 0.1 in 2f, O 0.1 and N2 0.5
+    in 3f, N2 0.1 in 4) the march after the end of mixing took 2500 steps, 60 % of them
+    rejected, and the exit temperature scattered by 0.2 K between tolerances. With ``c_min`` =
+    1e-14 kmol/m^3 (a mole fraction of ~3e-13 at 1 bar: chemically nothing as well) it takes 317
+    steps at rtol 1e-6 and the exit T agrees with the rtol-1e-8 solve to 3e-7 (2406.8653 K
+    against 2406.8659 K; c_min 1e-16, 1e-12 and 1e-10 give the same to 1e-6). Integer orders
+    are not affected.
     """
 
     mech: object

@@ -81,7 +81,6 @@ located on real parts with the complex value kept.
 Units: SI (m, s, K, W, J).
 """
 
-import time as _time
 from dataclasses import dataclass
 
 import numpy as np
@@ -1016,50 +1015,3 @@ def _march_numpy(grid, cache, q, eps, hb, tinf, msink, T, t, theta, sel, hot_wal
         Rn, qin_n, rad_n, back_n = R, qin, rad, back
         hist[n + 1] = T[:, sel]
     return hist, e_in, e_st, e_rad, e_back, T, its
-
-
-# ------------------------------------------------------------------------------------------------
-# timing (used by benchmarks)
-# ------------------------------------------------------------------------------------------------
-def benchmark_case(n_patches=1, complex_step=False):
-    """The issue's timing case: a 600 s heat pulse, 100 nodes, 600 steps.
-
-    Two layers (LI-900-like tile 0.05 m, 90 cells; RTV-like adhesive 0.5 mm, 9 cells; perfect
-    contact: 100 nodes) on an aluminium sink (2780 * 875 * 2 mm, Sec. 4.2 of the shared
-    reference) convecting to 300 K, emissivity 0.85, q = 1e5 sin(pi t / 600) W/m^2 over 600
-    steps of 1 s. With ``complex_step`` the tile thickness carries ``1e-30 i``.
-
-    Returns
-    -------
-    tuple
-        ``(args, kwargs)`` for :func:`solve_slab`.
-    """
-    L = np.full(n_patches, 0.05) + (1e-30j if complex_step else 0.0)
-    layers = [Layer("tile", L, 0.05, 144.0, 1000.0, 90),
-              Layer("adhesive", 5e-4, 0.31, 1450.0, 1260.0, 9)]
-    t = np.linspace(0.0, 600.0, 601)
-    q = 1e5 * np.sin(np.pi * t / 600.0)
-    return (layers, t, q, 300.0), dict(emissivity=0.85,
-                                       back=("sink", 2780.0 * 875.0 * 2e-3, 10.0, 300.0))
-
-
-def time_solve(n_patches=(1, 14), repeat=5, engine="auto"):
-    """Best-of-``repeat`` wall time [s] of :func:`solve_slab` on :func:`benchmark_case`.
-
-    Returns
-    -------
-    dict
-        ``{(n_patches, "real" | "complex"): seconds}``.
-    """
-    out = {}
-    for P in n_patches:
-        for cs in (False, True):
-            args, kw = benchmark_case(P, cs)
-            solve_slab(*args, **kw, engine=engine)  # compile / warm up
-            best = np.inf
-            for _ in range(repeat):
-                t0 = _time.perf_counter()
-                solve_slab(*args, **kw, engine=engine)
-                best = min(best, _time.perf_counter() - t0)
-            out[(P, "complex" if cs else "real")] = best
-    return out

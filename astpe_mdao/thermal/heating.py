@@ -6,7 +6,7 @@ given by the POD/RSM module, with a 2-D boundary-layer analysis along streamline
 the engineering-method stand-in: the surface flow at each point (edge p, T, u, rho, running length
 x, local inclination) is an input (:class:`SurfaceFlow`), so the module stands alone, and the heat
 flux at each point comes from local similarity correlations. Formulas and constants, as collected
-in /work/shared/reference/atmosphere_thermal_structure.md section 3.1 (status marks [V] verified,
+in ../shared/reference/atmosphere_thermal_structure.md section 3.1 (status marks [V] verified,
 [S] single source, [U] unverified are those of that table):
 
 - Sutton-Graves stagnation point (Sutton and Graves 1971, NASA TR R-376):

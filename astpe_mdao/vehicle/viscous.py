@@ -1,6 +1,6 @@
 """Viscous skin friction and convective heating by Eckert's reference-temperature method.
 
-Formulas as collected in /work/shared/reference/atmosphere_thermal_structure.md, rows "Eckert
+Formulas as collected in ../shared/reference/atmosphere_thermal_structure.md, rows "Eckert
 reference temperature" and "flat plate with reference properties" (Hirschel, *Basics of
 Aerothermodynamics*, eqs. 7.62/7.70/7.150; Anderson, *Hypersonic and High-Temperature Gas
 Dynamics*, section 16.3; Eckert, E. R. G., WADC TR 59-624, 1960):

@@ -1,4 +1,4 @@
-"""Validation against the tables of /work/shared/reference/gasdynamics.md (gamma = 1.4).
+"""Validation against the tables of ../shared/reference/gasdynamics.md (gamma = 1.4).
 
 The tables are NACA Report 1135 (Ames Research Staff, 1953) oblique-shock / Prandtl-Meyer values
 and Taylor-Maccoll (1933) sharp-cone values, rounded to 4 decimals (5 significant digits for the

@@ -15,7 +15,6 @@ from astpe_mdao.thermal.conduction import (
     Layer,
     Table,
     _thomas,
-    benchmark_case,
     solve_slab,
 )
 
@@ -25,6 +24,21 @@ ALPHA = K / (RHO * C)
 
 def tile(L, n, k=K, rho=RHO, cp=C, name="tile"):
     return Layer(name, L, k, rho, cp, n)
+
+
+def pulse_case(n_patches=1, complex_step=False):
+    """A realistic stack for the engine, convergence and input tests (the timing case of
+    benchmarks/thermal.py): LI-900-like tile 0.05 m (90 cells) and RTV-like adhesive 0.5 mm
+    (9 cells), 100 nodes, on an aluminium sink (2780 * 875 * 2 mm) convecting to 300 K,
+    emissivity 0.85, q = 1e5 sin(pi t / 600) W/m^2 over 600 steps of 1 s; with ``complex_step``
+    the tile thickness carries 1e-30 i. Returns ``(args, kwargs)`` for :func:`solve_slab`."""
+    L = np.full(n_patches, 0.05) + (1e-30j if complex_step else 0.0)
+    layers = [Layer("tile", L, 0.05, 144.0, 1000.0, 90),
+              Layer("adhesive", 5e-4, 0.31, 1450.0, 1260.0, 9)]
+    t = np.linspace(0.0, 600.0, 601)
+    q = 1e5 * np.sin(np.pi * t / 600.0)
+    return (layers, t, q, 300.0), dict(emissivity=0.85,
+                                       back=("sink", 2780.0 * 875.0 * 2e-3, 10.0, 300.0))
 
 
 # --- analytic references (sec. 4.1) -------------------------------------------------------------
@@ -126,7 +140,7 @@ def test_energy_balance(scheme, props):
 
 def test_numba_and_numpy_engines_agree_real_and_complex():
     for cs in (False, True):
-        args, kw = benchmark_case(3, cs)
+        args, kw = pulse_case(3, cs)
         t = args[1][:201]
         a = solve_slab(args[0], t, args[2][:201], 300.0, **kw, engine="numba")
         b = solve_slab(args[0], t, args[2][:201], 300.0, **kw, engine="numpy")
@@ -299,7 +313,7 @@ def test_derivative_through_hot_wall_factor_and_emissivity():
 
 
 def test_nonconvergence_raises():
-    args, kw = benchmark_case(1)
+    args, kw = pulse_case(1)
     with pytest.raises(ArithmeticError, match="did not converge"):
         solve_slab(*args, **kw, max_iter=1)
     with pytest.raises(ArithmeticError, match="did not converge"):
@@ -316,9 +330,9 @@ def test_t_max_is_located_on_real_parts():
     assert r.T_max.imag[0, 0] != 0.0
 
 
-# --- the benchmark case (timed in benchmarks/thermal.py, not here) ---------------------------
-def test_benchmark_case_is_the_issue_one():
-    args, kw = benchmark_case(1)
+# --- the timing case of benchmarks/thermal.py (timed there, not here) -------------------------
+def test_pulse_case_is_the_issue_one():
+    args, kw = pulse_case(1)
     r = solve_slab(*args, **kw)
     assert r.x_nodes.shape == (1, 100) and r.t.size == 601
 

@@ -1,6 +1,6 @@
 """Aeroheating (astpe_mdao/thermal/heating.py): hand calculations, limits, derivatives, history.
 
-Formulas: /work/shared/reference/atmosphere_thermal_structure.md section 3.1. The hand values
+Formulas: ../shared/reference/atmosphere_thermal_structure.md section 3.1. The hand values
 below were computed step by step with plain Python floats from those formulas (not with the
 module), constants: R = R*/M0 = 8314.32/28.9644 = 287.053072 J/(kg K) (US76), gamma = 1.4,
 c_p = gamma R/(gamma-1) = 1004.685752 J/(kg K), Pr = 0.72, Sutherland mu = 1.458e-6 T^1.5/(T +

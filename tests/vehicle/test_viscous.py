@@ -1,6 +1,6 @@
 """Eckert reference-temperature skin friction and heating (astpe_mdao/vehicle/viscous.py).
 
-Reference formulas: /work/shared/reference/atmosphere_thermal_structure.md, rows "Eckert
+Reference formulas: ../shared/reference/atmosphere_thermal_structure.md, rows "Eckert
 reference temperature" and "flat plate with reference properties"; Sutherland constants of the
 US Standard Atmosphere 1976 (eq. 51; its table value mu(288.15 K) = 1.7894e-5 Pa s).
 """

@@ -6,7 +6,7 @@ Source and status
 The model is that of R. P. Starkey and M. J. Lewis, "Simple Analytical Model for Parametric
 Studies of Hypersonic Waveriders", *J. Spacecraft and Rockets* 36(4), 1999, 516-523. The primary
 paper was **not available**: the formulation here is the **reconstruction** of
-``/work/shared/reference/waverider_and_mixing.md`` section 1 from a public MATLAB restatement
+``../shared/reference/waverider_and_mixing.md`` section 1 from a public MATLAB restatement
 that cites the paper (repository ``Aby0808/Scramjet-Intake-Optimization``, ``Var_Wdg_waverider.m``
 at commit 2c931688f1eaeeb000a09624a80a7d58eb3f1cf0), tagged there as follows:
 
