@@ -278,7 +278,7 @@ def solve_stiff(fun, jac, t_span, y0, *, rtol=1e-6, atol=1e-12, first_step=None,
         ``y_new``, ``f_new`` (n,) output buffers (``y_new``, ``f_new`` written when err <= 1;
         err = inf for a singular matrix or non-finite values, those of ``y_new`` and
         ``f_new`` included, real or imaginary part). It must compute what this
-        function does (``astpe_mdao.vehicle.combustor_kernels.rosenbrock_attempt`` does, for
+        function does (``astpe_mdao.propulsion.combustor_kernels.rosenbrock_attempt`` does, for
         the combustor). Requires ``adaptive``.
 
     Returns

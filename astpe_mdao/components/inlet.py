@@ -1,4 +1,4 @@
-"""OpenMDAO components of the UCDA multi-ramp inlet (physics in :mod:`astpe_mdao.vehicle.inlet`).
+"""OpenMDAO components of the UCDA multi-ramp inlet (physics in :mod:`astpe_mdao.propulsion.inlet`).
 
 ``InletGeometryComp`` sizes the shock-on-lip geometry at the design Mach number;
 ``InletFlowComp`` evaluates spillage, the cowl-plane state and the isolator-entrance state at the
@@ -9,7 +9,8 @@ import numpy as np
 import openmdao.api as om
 
 from astpe_mdao.components.sem_base import declare_sem_options
-from astpe_mdao.vehicle.inlet import R_AIR, InletGeometry, inlet_flow, inlet_geometry
+from astpe_mdao.constants import R_AIR
+from astpe_mdao.propulsion.inlet import InletGeometry, inlet_flow, inlet_geometry
 
 
 class InletGeometryComp(om.ExplicitComponent):

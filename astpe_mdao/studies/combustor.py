@@ -140,9 +140,9 @@ def unavailable_inputs(data):
 
 
 def combustor_spec(vehicle):
-    """:class:`~astpe_mdao.vehicle.combustor.CombustorSpec` from a validated ``vehicle`` dict
+    """:class:`~astpe_mdao.propulsion.combustor.CombustorSpec` from a validated ``vehicle`` dict
     (the fuel ports, the pilot and the area profile included)."""
-    from astpe_mdao.vehicle.combustor import CombustorSpec, FuelPort, Pilot
+    from astpe_mdao.propulsion.combustor import CombustorSpec, FuelPort, Pilot
 
     c = vehicle["combustor"]
     ports = ()

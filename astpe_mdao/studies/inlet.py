@@ -99,7 +99,7 @@ class InletStudy(Study):
 
     def check(self, ld, data):
         """The ramps must admit a shock-on-lip design at the design Mach number."""
-        from astpe_mdao.vehicle.inlet import inlet_geometry
+        from astpe_mdao.propulsion.inlet import inlet_geometry
 
         inl = data["vehicle"]["inlet"]
         try:

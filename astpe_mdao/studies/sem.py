@@ -10,6 +10,7 @@ trim check; plots: Figures 8, 10, 12 and 13; ``astpe sensitivities`` (Figures 24
 import numpy as np
 import openmdao.api as om
 
+from astpe_mdao.constants import G0
 from astpe_mdao.errors import AstpeAnalysisError
 from astpe_mdao.schema import DEG, Field, quantity
 from astpe_mdao.studies.base import Study, flight_inputs, register
@@ -21,9 +22,6 @@ from astpe_mdao.studies.sem_aero import (
     check_airframe,
     sem_params,
 )
-
-#: Standard gravity, m/s^2 (CGPM 1901; NIST SP 330).
-G0 = 9.80665
 
 #: Keys of [vehicle.combustor] that [vehicle.scramjet] takes over unchanged; the duct's geometry
 #: comes from [vehicle.engine] and the entry state from the inlet.
@@ -65,11 +63,11 @@ SEM_INPUTS = {
 
 
 def scramjet_spec(vehicle):
-    """:class:`~astpe_mdao.vehicle.combustor.CombustorSpec` of the SEM's isolator/combustor duct
+    """:class:`~astpe_mdao.propulsion.combustor.CombustorSpec` of the SEM's isolator/combustor duct
     (study sem): the duct starts at the isolator entrance; its width, heights and lengths come
     from ``[vehicle.engine]`` and ``[vehicle.forebody]`` (the entry height, the SEM's throat
     height, is a model input), the fuel and mixing from ``[vehicle.scramjet]``."""
-    from astpe_mdao.vehicle.combustor import CombustorSpec, Pilot
+    from astpe_mdao.propulsion.combustor import CombustorSpec, Pilot
 
     c, e = vehicle["scramjet"], vehicle["engine"]
     pilot = None

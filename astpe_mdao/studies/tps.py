@@ -134,7 +134,7 @@ def tps_problem(case):
     h0 = None
     if c.hot_wall:
         from astpe_mdao.atmosphere.us76 import us76
-        from astpe_mdao.thermal.heating import CP_AIR
+        from astpe_mdao.constants import CP_AIR
 
         atm = [us76(float(z)) for z in traj["altitude"]]
         h0_traj = np.array([CP_AIR * a.T + 0.5 * (m * a.a) ** 2

@@ -1,6 +1,6 @@
 """Viscous skin friction and convective heating by Eckert's reference-temperature method.
 
-Formulas as collected in /work/shared/reference/atmosphere_thermal_structure.md, rows "Eckert
+Formulas as collected in ../shared/reference/atmosphere_thermal_structure.md, rows "Eckert
 reference temperature" and "flat plate with reference properties" (Hirschel, *Basics of
 Aerothermodynamics*, eqs. 7.62/7.70/7.150; Anderson, *Hypersonic and High-Temperature Gas
 Dynamics*, section 16.3; Eckert, E. R. G., WADC TR 59-624, 1960):
@@ -21,8 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from astpe_mdao.constants import R_AIR
 from astpe_mdao.csmath import cs_max, cs_min
-from astpe_mdao.vehicle.inlet import R_AIR
 
 # US Standard Atmosphere 1976 (NOAA-S/T 76-1562), eq. 51: mu = beta T^(3/2) / (T + S) (as in
 # astpe_mdao/atmosphere/us76.py).
