@@ -1324,14 +1324,14 @@ def _check_combustor_ports(ld, c, species):
 def _mechanism_species(ld, section, c):
     """Species of the table ``c``'s mechanism, checked: it loads, has the fuel, and the O2 and
     N2 of the air."""
-    from astpe_mdao.chemistry.mechanism import load_mechanism
+    from astpe_mdao.chemistry.mechanism import load_mechanism, mechanism_error_reason
 
     try:
         mech = load_mechanism(c["mechanism"])
     except Exception as exc:  # Cantera raises its own error types for unreadable files
         raise ld.err(
             f"{section}.mechanism", c["mechanism"],
-            f"cannot load the mechanism ({exc.__class__.__name__}: {str(exc)[:200]})",
+            f"cannot load the mechanism: {mechanism_error_reason(exc)}",
         ) from None
     names = list(mech.species_names)
     if c["fuel"] not in names:

@@ -23,7 +23,9 @@ from astpe_mdao.chemistry.mechanism import (
     GAS_CONSTANT,
     P_STANDARD,
     Mechanism,
+    MechanismError,
     load_mechanism,
+    mechanism_error_reason,
     mechanism_from_solution,
 )
 from astpe_mdao.chemistry.thermo import (
@@ -46,6 +48,7 @@ __all__ = [
     "GAS_CONSTANT",
     "P_STANDARD",
     "Mechanism",
+    "MechanismError",
     "concentrations",
     "concentrations_TPY",
     "cp_R",
@@ -63,6 +66,7 @@ __all__ = [
     "mass_source",
     "mass_source_jacobian",
     "mean_molecular_weight",
+    "mechanism_error_reason",
     "mechanism_from_solution",
     "mole_fractions",
     "net_production_rates",

@@ -18,6 +18,7 @@ Not supported: PLOG, Chebyshev, SRI and Tsang falloff, Blowers-Masel, sticking o
 reactions, negative reaction orders, NASA-9/Shomate/constant-cp thermo, non-ideal phases.
 """
 
+import re
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -36,6 +37,61 @@ _SUPPORTED = (
     "supported: elementary Arrhenius, three-body Arrhenius, falloff or chemically-activated "
     "with Lindemann or Troe, explicit non-negative orders"
 )
+
+
+class MechanismError(ValueError):
+    """A mechanism file cannot be found, read or parsed; ``str(err)`` is one line.
+
+    Attributes
+    ----------
+    path : str
+        The file (and phase) as resolved by :func:`load_mechanism`.
+    reason : str
+        The essential reason on one line (for a Cantera error: :func:`mechanism_error_reason`).
+    """
+
+    def __init__(self, path, reason):
+        self.path, self.reason = str(path), reason
+        super().__init__(f"cannot load mechanism {self.path}: {reason}")
+
+
+#: A line of Cantera's error frame: a row of asterisks, or "<Type> thrown by <function>:".
+_FRAME_LINE = re.compile(r"^(\*+|\w+ thrown by .*:)$")
+
+
+def mechanism_error_reason(exc, max_len=300):
+    """The essential reason of a mechanism loading error, on one line.
+
+    A ``CanteraError`` message is a block framed by rows of asterisks: a "<Type> thrown by
+    <function>:" header, the reason (possibly over several lines: the file name and the folders
+    searched, or "Error on line N of FILE:" and the YAML parser's message), then advice or an
+    excerpt of the file. Only the reason is kept, its lines joined.
+
+    Parameters
+    ----------
+    exc : BaseException
+        The error (a :class:`MechanismError` gives its ``reason``).
+    max_len : int
+        Longer reasons are cut and end in "...".
+
+    Returns
+    -------
+    str
+    """
+    if isinstance(exc, MechanismError):
+        return exc.reason
+    lines = []
+    for line in str(exc).splitlines():
+        s = line.strip()
+        if _FRAME_LINE.match(s) or (not s and not lines):
+            continue
+        # A blank line ends the reason (advice follows), and so does Cantera's excerpt of the
+        # file ("|  Line |" rows, ">" marking the offending line) or a quoted YAML node.
+        if not s or s.startswith(("|", ">", "'''")):
+            break
+        lines.append(s)
+    text = " ".join(" ".join(lines).split()).rstrip(":") or f"{type(exc).__name__} (no message)"
+    return text if len(text) <= max_len else text[: max_len - 3] + "..."
 
 
 @dataclass(frozen=True, eq=False)
@@ -155,8 +211,10 @@ def load_mechanism(name_or_path, phase=None):
 
     Raises
     ------
+    MechanismError
+        The file cannot be found, read or parsed (a ``ValueError``; one line: file and reason).
     ValueError
-        The file cannot be parsed, or it uses a thermo model, reaction type or feature that the
+        The file uses a thermo model, reaction type or feature that the
         numpy evaluation does not implement (the message names the species or reaction).
     """
     return _load(_resolve(name_or_path), phase)
@@ -166,11 +224,13 @@ def load_mechanism(name_or_path, phase=None):
 def _load(path, phase):
     import cantera as ct  # parsing only; evaluation never needs Cantera
 
+    src = f"{path}" + (f" (phase {phase})" if phase else "")
+    if Path(path).is_dir():
+        raise MechanismError(src, "a folder, not a mechanism file")
     try:
         gas = ct.Solution(path, phase or "", transport_model=None)
-    except ct.CanteraError as err:
-        raise ValueError(f"cannot load mechanism {path!r} (phase {phase!r}): {err}") from None
-    src = f"{path}" + (f" (phase {phase})" if phase else "")
+    except (RuntimeError, OSError) as err:  # CanteraError is a RuntimeError, as are the errors
+        raise MechanismError(src, mechanism_error_reason(err)) from None  # of its file reader
     return mechanism_from_solution(gas, source=src)
 
 
