@@ -1,18 +1,208 @@
 """The ``astpe`` command: run, check, n2, report (DESIGN.md sections 5 and 6).
 
-Exit status: 0 success, 2 bad case file (one line on stderr naming the file, key, value and what
-is allowed), 3 analysis failure (the reason also goes into ``summary.json``).
+Exit status: 0 success, 2 bad case file or command-line argument (one line on stderr naming the
+file, key, value and what is allowed, or the path and what is wrong with it), 3 analysis failure
+(the reason also goes into ``summary.json``), 130 interrupted (Ctrl-C; 143 for SIGTERM), 1 an
+unexpected error (one line; ``--debug`` shows the traceback).
 """
 
 import argparse
 import json
+import os
+import re
 import shutil
+import signal
+import socket
 import sys
 import tempfile
-import traceback
+import threading
 from pathlib import Path
 
 EXIT_OK, EXIT_CASE, EXIT_ANALYSIS = 0, 2, 3
+#: 128 + the signal number, as a shell reports a command ended by SIGINT, SIGPIPE, SIGTERM.
+EXIT_INTERRUPTED, EXIT_BROKEN_PIPE, EXIT_TERMINATED = 130, 141, 143
+
+#: Environment variables that MPI launchers (MPICH, Open MPI, PMIx) set in every rank.
+_MPI_ENV = ("PMI_SIZE", "PMI_RANK", "OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "MPI_LOCALNRANKS")
+
+#: Files that mark a folder as an astpe output (of run, optimize or sensitivities): only such a
+#: folder, or an empty one, is replaced by a new run.
+_OUTPUT_MARKERS = ("summary.json", "cases.sql", "sensitivities.json", "n2.html")
+
+#: Scratch folders beside DIR: ``.<DIR name>.astpe-<pid>-<random>`` (``-old``: the DIR being
+#: replaced), holding the owner file until they are moved into place.
+_SCRATCH_NAME = re.compile(r"^\..+\.astpe-(?P<pid>\d+)-[a-z0-9_]+(-old)?$")
+_SCRATCH_OWNER = ".astpe-owner.json"
+
+
+class UsageError(Exception):
+    """A bad command-line argument, e.g. a path that cannot be read or written (exit 2).
+
+    ``str(err)`` is one line naming the path and what is wrong with it.
+    """
+
+
+class _Terminated(KeyboardInterrupt):
+    """SIGTERM, raised as a KeyboardInterrupt so that the clean-up of Ctrl-C runs."""
+
+
+def _why(exc):
+    """The OS's reason of an ``OSError`` ("Permission denied"), or its message."""
+    return exc.strerror or str(exc) or type(exc).__name__
+
+
+def _ensure_folder(folder, target, what):
+    """Create ``folder`` and its parents, to write ``target`` (described as ``what``) in it;
+    UsageError naming the paths when that is impossible."""
+    for p in (folder, *folder.parents):
+        if p.exists():
+            if not p.is_dir():
+                raise UsageError(f"{target}: cannot create {what}: {p} is a file, not a folder")
+            break
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"{target}: cannot create {what} in {folder} ({_why(exc)})") from None
+
+
+def _check_out_dir(out, case_path=None):
+    """Refuse an output folder DIR that a run cannot or must not replace; create its parent.
+
+    DIR may be absent, empty or an earlier astpe output (it holds one of ``_OUTPUT_MARKERS``);
+    a file, a symbolic link, the current folder (or one holding it or the case file), or a
+    folder of other files is refused before anything is computed.
+    """
+    if out.is_symlink():
+        raise UsageError(f"{out}: the output folder DIR is a symbolic link; give its target")
+    if out.exists():
+        if not out.is_dir():
+            raise UsageError(f"{out}: exists and is not a folder (the output folder DIR)")
+        full, here = out.resolve(), Path.cwd().resolve()
+        if full == here or full in here.parents:
+            raise UsageError(f"{out}: the output folder DIR is (or holds) the current folder, "
+                             "which the run would replace")
+        if case_path is not None and full in Path(case_path).resolve().parents:
+            raise UsageError(f"{out}: the output folder DIR holds the case file {case_path}, "
+                             "which the run would replace")
+        try:
+            names = {p.name for p in out.iterdir()}
+        except OSError as exc:
+            raise UsageError(f"{out}: cannot read the output folder DIR ({_why(exc)})") from None
+        if names and not names.intersection(_OUTPUT_MARKERS):
+            raise UsageError(f"{out}: a folder that astpe did not write (none of "
+                             f"{', '.join(_OUTPUT_MARKERS)}), which the run would replace; "
+                             "remove it or choose another DIR")
+    _ensure_folder(out.parent, out, "the output folder DIR")
+
+
+def _proc_stat(pid):
+    """(state, start time in clock ticks after boot) of a process from ``/proc`` (Linux), or
+    None where there is no ``/proc``."""
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return None
+    fields = stat[stat.rfind(")") + 2:].split()  # after "pid (command) "
+    return fields[0], int(fields[19])  # fields 3 and 22 of proc(5)
+
+
+def _owner_alive(pid, start):
+    """Whether process ``pid`` (started at ``start``, if known) still runs.
+
+    A pid is re-used after its process ends; where ``/proc`` gives start times, a process with
+    the same pid but another start time is a different one. Without ``/proc`` a re-used pid
+    keeps a stale folder until that process ends too (never the reverse: a live run's folder is
+    never taken for stale).
+    """
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # PermissionError: another user's process, alive
+        return True
+    stat = _proc_stat(pid)
+    if stat is None:
+        return True
+    state, now = stat
+    return state != "Z" and (start is None or now == start)  # a zombie has ended
+
+
+def _sweep_stale_scratch(folder):
+    """Remove the scratch folders in ``folder`` left by astpe runs that were killed.
+
+    Only folders named as :func:`_scratch_dir` names them are considered, and only those whose
+    owning process (pid in the name, start time and host in the owner file) has ended; a folder
+    of another host (a shared file system) is left alone.
+    """
+    try:
+        entries = list(folder.iterdir())
+    except OSError:
+        return
+    host = socket.gethostname()
+    for p in entries:
+        m = _SCRATCH_NAME.match(p.name)
+        if m is None or p.is_symlink() or not p.is_dir():
+            continue
+        try:
+            owner = json.loads((p / _SCRATCH_OWNER).read_text())
+        except (OSError, ValueError):
+            owner = None
+        if not isinstance(owner, dict):
+            owner = {}
+        if owner.get("host", host) != host:
+            continue
+        if not _owner_alive(int(m["pid"]), owner.get("start")):
+            shutil.rmtree(p, ignore_errors=True)
+
+
+def _scratch_dir(out):
+    """A new scratch folder beside DIR, after sweeping stale ones of killed runs.
+
+    Everything is written there and moved into place by :func:`_replace_dir`, so an interrupted
+    run never leaves a half-written DIR; Ctrl-C and SIGTERM remove it at once, and the next run
+    beside DIR removes one left by ``kill -9``.
+    """
+    _sweep_stale_scratch(out.parent)
+    pid = os.getpid()
+    stat = _proc_stat(pid)
+    owner = {"pid": pid, "host": socket.gethostname(), "start": stat and stat[1]}
+    try:
+        tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.astpe-{pid}-", dir=out.parent))
+    except OSError as exc:
+        raise UsageError(f"{out}: cannot write the output folder DIR in {out.parent} "
+                         f"({_why(exc)})") from None
+    try:
+        tmp.chmod(0o755)
+        (tmp / _SCRATCH_OWNER).write_text(json.dumps(owner) + "\n")
+    except OSError as exc:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise UsageError(f"{out}: cannot write the output folder DIR in {out.parent} "
+                         f"({_why(exc)})") from None
+    return tmp
+
+
+def _replace_dir(tmp, out):
+    """Move the finished scratch folder ``tmp`` to DIR, replacing an earlier DIR."""
+    (tmp / _SCRATCH_OWNER).unlink(missing_ok=True)
+    old = None
+    try:
+        if out.exists() or out.is_symlink():
+            if out.is_symlink() or not out.is_dir():
+                raise UsageError(f"{out}: became a file during the run; the results are lost")
+            old = tmp.with_name(tmp.name + "-old")
+            out.rename(old)
+        try:
+            tmp.rename(out)
+        except OSError:
+            if old is not None:
+                old.rename(out)
+            raise
+    except OSError as exc:
+        raise UsageError(f"{out}: cannot replace the output folder DIR ({_why(exc)})") from None
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)
 
 
 def _fmt(value):
@@ -42,6 +232,15 @@ def cmd_check(args):
     return EXIT_OK
 
 
+def _n2_file(case, out):
+    """The N2 file: ``out``, else ``<DIR>_n2.html`` beside the run folder DIR (never inside it:
+    ``DIR/n2.html`` belongs to the run)."""
+    if out:
+        return Path(out)
+    folder = _out_dir(case, None)
+    return folder.parent / f"{folder.name}_n2.html"
+
+
 def cmd_n2(args):
     """Write the N2 diagram of a case's model."""
     import openmdao.api as om
@@ -49,8 +248,10 @@ def cmd_n2(args):
     from astpe_mdao.problem import build_problem
 
     case = _load(args.case)
-    out = Path(args.out) if args.out else _out_dir(case, None) / "n2.html"
-    out.parent.mkdir(parents=True, exist_ok=True)
+    out = _n2_file(case, args.out)
+    if out.is_dir():
+        raise UsageError(f"{out}: a folder; --out FILE names the HTML file to write")
+    _ensure_folder(out.parent, out, "the N2 file")
     prob = build_problem(case)
     prob.final_setup()
     om.n2(prob, outfile=str(out), show_browser=False, title=f"astpe-mdao: {case.name}")
@@ -103,11 +304,8 @@ def cmd_run(args):
 
     case = _load(args.case)
     out = _out_dir(case, args.out)
-    # Everything is written into a scratch folder beside DIR and moved into place at the end, so
-    # an interrupted run never leaves a half-written DIR.
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
-    tmp.chmod(0o755)
+    _check_out_dir(out, case.path)
+    tmp = _scratch_dir(out)
     status, code, failed_point = "ok", EXIT_OK, False
     extra = {}
     try:
@@ -143,9 +341,7 @@ def cmd_run(args):
         values = {} if failed_point else summary_values(prob)
         prob.cleanup()
         _write_outputs(case, status, values, extra, tmp / "cases.sql", tmp)
-        if out.exists():
-            shutil.rmtree(out)
-        tmp.rename(out)
+        _replace_dir(tmp, out)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
@@ -216,10 +412,7 @@ def _tps_analyses(prob, case):
 
 def _mpi_comm():
     """MPI.COMM_WORLD when launched by mpirun/mpiexec with more than one rank, else None."""
-    import os
-
-    if not any(k in os.environ for k in ("PMI_SIZE", "PMI_RANK", "OMPI_COMM_WORLD_SIZE",
-                                           "PMIX_RANK", "MPI_LOCALNRANKS")):
+    if not any(k in os.environ for k in _MPI_ENV):
         return None
     try:
         from mpi4py import MPI
@@ -248,6 +441,10 @@ def cmd_optimize(args):
         )
         return EXIT_CASE
     out = _out_dir(case, args.out)
+    if args.resume and out.exists() and not out.is_dir():
+        raise UsageError(f"{out}: exists and is not a folder (the output folder DIR)")
+    if not args.resume:
+        _check_out_dir(out, case.path)
     db = out / "cases.sql"
     comm = _mpi_comm()
     rank, size = (0, 1) if comm is None else (comm.rank, comm.size)
@@ -275,9 +472,13 @@ def cmd_optimize(args):
         if code != EXIT_OK:
             return code
         if root:
-            if out.exists():
-                shutil.rmtree(out)
-            out.mkdir(parents=True)
+            try:
+                if out.exists():
+                    shutil.rmtree(out)
+                out.mkdir(parents=True)
+            except OSError as exc:
+                raise UsageError(f"{out}: cannot write the output folder DIR ({_why(exc)})"
+                                 ) from None
         barrier()
     prob = build_problem(case, recorder_path=db, comm=comm)
     if args.resume:
@@ -305,6 +506,9 @@ def cmd_optimize(args):
     except om.AnalysisError as exc:
         reason = getattr(exc, "reason", None) or str(exc)
         status, code = f"{type(exc).__name__}: {reason}", EXIT_ANALYSIS
+    except KeyboardInterrupt as exc:  # the run file keeps every complete generation
+        hint = f"{db} is kept; astpe optimize {args.case} --out {out} --resume continues it"
+        raise type(exc)(hint if root else "") from None
     prob.record("final")
     values = summary_values(prob)
     res = prob.driver.hybrid_result
@@ -336,9 +540,14 @@ def cmd_optimize(args):
 
 def cmd_report(args):
     """Read a recorder database back: sources, cases, variables, final values, histories."""
-    from astpe_mdao.post.report import report
+    from astpe_mdao.post.report import DatabaseError, report
 
-    text = report(args.db, plots_dir=args.plots)
+    if args.plots and Path(args.plots).exists() and not Path(args.plots).is_dir():
+        raise UsageError(f"{args.plots}: exists and is not a folder (--plots DIR)")
+    try:
+        text = report(args.db, plots_dir=args.plots)
+    except DatabaseError as exc:
+        raise UsageError(str(exc)) from None
     print(text)
     return EXIT_OK
 
@@ -355,9 +564,8 @@ def cmd_sensitivities(args):
               "'sem')", file=sys.stderr)
         return EXIT_CASE
     out = Path(args.out) if args.out else Path("out") / f"{case.name}_sensitivities"
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
-    tmp.chmod(0o755)
+    _check_out_dir(out, case.path)
+    tmp = _scratch_dir(out)
     try:
         try:
             result = sensitivities(case)
@@ -367,9 +575,7 @@ def cmd_sensitivities(args):
             shutil.rmtree(tmp, ignore_errors=True)
             return EXIT_ANALYSIS
         write(result, tmp)
-        if out.exists():
-            shutil.rmtree(out)
-        tmp.rename(out)
+        _replace_dir(tmp, out)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
@@ -388,15 +594,16 @@ def cmd_sensitivities(args):
 
 EPILOG = {
     "run": "example:\n  astpe run cases/inlet_mach7.toml --out out/inlet_mach7\n\n"
-    "exit status: 0 ok, 2 bad case file, 3 analysis failure (reason in summary.json)",
+    "exit status: 0 ok, 2 bad case file or argument (e.g. DIR not writable), 3 analysis failure "
+    "(reason in summary.json), 130 interrupted (DIR untouched), 1 unexpected error",
     "check": "example:\n  astpe check cases/inlet_mach7.toml",
-    "n2": "example:\n  astpe n2 cases/inlet_mach7.toml --out out/inlet_mach7/n2.html",
+    "n2": "example:\n  astpe n2 cases/inlet_mach7.toml --out out/inlet_mach7_n2.html",
     "report": "example:\n  astpe report out/inlet_mach7/cases.sql --plots out/inlet_mach7/report",
     "optimize": "examples:\n  astpe optimize cases/inlet_umdopt.toml\n"
     "  astpe optimize cases/inlet_umdopt.toml --resume      (continue an interrupted run)\n"
     "  .venv/bin/mpirun -n 2 .venv/bin/astpe optimize cases/inlet_umdopt.toml   (MPI)\n\n"
-    "exit status: 0 ok, 2 bad case file or nothing to resume, 3 no feasible optimum or "
-    "analysis failure",
+    "exit status: 0 ok, 2 bad case file or argument, or nothing to resume, 3 no feasible optimum "
+    "or analysis failure, 130 interrupted (the run file is kept: --resume continues it)",
 }
 
 
@@ -418,7 +625,10 @@ def make_parser():
         formatter_class=fmt,
         description="Build the OpenMDAO problem from CASE, run it (run_model, or "
         "run_driver when the case defines a driver) and write DIR/summary.json, "
-        "DIR/cases.sql, DIR/n2.html and DIR/plots/*.png.",
+        "DIR/cases.sql, DIR/n2.html and DIR/plots/*.png. DIR is written whole or not at all (from "
+        "a scratch folder beside it); an existing DIR is replaced only when it is empty or an "
+        "earlier astpe output. A driver.type = 'dessqp' case runs serially without a resumable "
+        "run file (astpe optimize is the resumable way).",
     )
     r.add_argument("case", help="case file (TOML)")
     r.add_argument("--out", metavar="DIR", help="output folder (default out/<case name>/)")
@@ -443,7 +653,8 @@ def make_parser():
         "that CASE builds, without running it; no browser is opened.",
     )
     n.add_argument("case", help="case file (TOML)")
-    n.add_argument("--out", metavar="FILE", help="HTML file (default out/<case name>/n2.html)")
+    n.add_argument("--out", metavar="FILE", help="HTML file (default out/<case name>_n2.html, "
+                   "beside the run folder: a run's DIR/n2.html is never overwritten)")
     n.add_argument("--debug", action="store_true", help="show Python tracebacks")
     n.set_defaults(func=cmd_n2)
     o = sub.add_parser(
@@ -490,7 +701,8 @@ def make_parser():
         help="complex-step vs finite-difference derivatives (study sem)",
         epilog="example:\n  astpe sensitivities cases/sem_baseline.toml --out "
         "out/sem_baseline_sensitivities\n\n"
-        "exit status: 0 ok, 2 bad case file or not study sem, 3 analysis failure",
+        "exit status: 0 ok, 2 bad case file or argument, or not study sem, 3 analysis failure, "
+        "130 interrupted (DIR untouched)",
         formatter_class=fmt,
         description="Derivatives of F_x, F_z and M_y with respect to alpha, altitude, mach and "
         "delta at the case's point (study sem only): complex step (compute_totals), forward "
@@ -507,24 +719,70 @@ def make_parser():
     return p
 
 
-def main(argv=None):
-    """Entry point of the ``astpe`` console script; returns the exit status."""
-    from astpe_mdao.case import CaseError
+def _sigterm_as_interrupt():
+    """Make SIGTERM raise :class:`_Terminated` while a command runs; returns the undo.
 
+    Not under MPI, where mpirun's SIGTERM must end a rank waiting in a collective call at once
+    (a Python handler would only run when that call returns), nor outside the main thread.
+    """
+    if any(k in os.environ for k in _MPI_ENV) or threading.current_thread() is not \
+            threading.main_thread():
+        return lambda: None
+
+    def handler(signum, frame):
+        raise _Terminated()
+
+    previous = signal.signal(signal.SIGTERM, handler)
+    return lambda: signal.signal(signal.SIGTERM, previous)
+
+
+def _one_line(exc, max_len=200):
+    """The first non-empty line of an exception's message, cut to ``max_len``."""
+    lines = [s.strip() for s in str(exc).splitlines() if s.strip()]
+    text = lines[0] if lines else "(no message)"
+    return text if len(text) <= max_len else text[: max_len - 3] + "..."
+
+
+def main(argv=None):
+    """Entry point of the ``astpe`` console script; returns the exit status.
+
+    User errors (a bad case file or argument, an unreadable or unwritable path) print one line
+    and return 2; Ctrl-C prints "interrupted" and returns 130 (SIGTERM: 143) after the command
+    has removed its scratch folder; any other error prints one line and returns 1, or raises
+    with ``--debug``.
+    """
     args = make_parser().parse_args(argv)
+    debug = getattr(args, "debug", False)
+    undo = _sigterm_as_interrupt()
     try:
         return args.func(args)
-    except CaseError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return EXIT_CASE
-    except FileNotFoundError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return EXIT_CASE
-    except Exception:
-        if getattr(args, "debug", False):
+    except KeyboardInterrupt as exc:
+        if debug:
             raise
-        traceback.print_exc()
+        word, code = (("terminated", EXIT_TERMINATED) if isinstance(exc, _Terminated)
+                      else ("interrupted", EXIT_INTERRUPTED))
+        print(word + (f": {exc}" if str(exc) else ""), file=sys.stderr)
+        return code
+    except BrokenPipeError:  # stdout closed early (astpe report DB | head)
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())  # no second error when Python flushes stdout
+        return EXIT_BROKEN_PIPE
+    except Exception as exc:
+        from astpe_mdao.case import CaseError
+
+        if isinstance(exc, CaseError | UsageError):
+            print(f"error: {exc}", file=sys.stderr)
+            return EXIT_CASE
+        if debug:
+            raise
+        if isinstance(exc, OSError) and exc.filename is not None:  # a path the user gave
+            print(f"error: {exc.filename}: {_why(exc)}", file=sys.stderr)
+            return EXIT_CASE
+        print(f"error: {type(exc).__name__}: {_one_line(exc)} (run with --debug for the "
+              "traceback)", file=sys.stderr)
         return 1
+    finally:
+        undo()
 
 
 if __name__ == "__main__":

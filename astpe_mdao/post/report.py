@@ -4,10 +4,55 @@ Uses ``om.CaseReader`` only; no model is rebuilt, so a database can be read on a
 the case file.
 """
 
+import sqlite3
 from pathlib import Path
 
 import numpy as np
 import openmdao.api as om
+
+#: The first 16 bytes of every SQLite 3 database file (https://www.sqlite.org/fileformat.html).
+_SQLITE_HEADER = b"SQLite format 3\x00"
+
+#: Tables that every OpenMDAO ``SqliteRecorder`` file holds (openmdao/recorders/sqlite_recorder.py).
+_RECORDER_TABLES = ("global_iterations", "driver_iterations", "problem_cases")
+
+
+class DatabaseError(ValueError):
+    """A file given as a recorder database is not one; ``str(err)`` is one line naming it."""
+
+
+def check_database(db):
+    """Raise :class:`DatabaseError` unless ``db`` is an OpenMDAO recorder database.
+
+    Checks, in order: the file exists and is a file, it starts with the SQLite header, and it
+    holds the tables of an OpenMDAO ``SqliteRecorder`` (read-only; the file is not modified).
+    """
+    db = Path(db)
+    if not db.exists():
+        raise DatabaseError(f"{db}: no such file")
+    if not db.is_file():
+        raise DatabaseError(f"{db}: a folder, not a recorder database file")
+    try:
+        with open(db, "rb") as f:
+            head = f.read(len(_SQLITE_HEADER))
+    except OSError as exc:
+        raise DatabaseError(f"{db}: cannot read the file ({exc.strerror or exc})") from None
+    if not head:
+        raise DatabaseError(f"{db}: an empty file, not a recorder database")
+    if head != _SQLITE_HEADER:
+        raise DatabaseError(f"{db}: not an SQLite database (an astpe run writes DIR/cases.sql)")
+    try:
+        con = sqlite3.connect(f"{db.resolve().as_uri()}?mode=ro", uri=True)
+        try:
+            rows = con.execute("SELECT name FROM sqlite_master WHERE type = 'table'").fetchall()
+        finally:
+            con.close()
+    except sqlite3.Error as exc:
+        raise DatabaseError(f"{db}: cannot read the SQLite database ({exc})") from None
+    missing = [t for t in _RECORDER_TABLES if t not in {r[0] for r in rows}]
+    if missing:
+        raise DatabaseError(f"{db}: an SQLite database but not an OpenMDAO recorder file (no "
+                            f"table {', '.join(missing)})")
 
 
 def _fmt_value(v):
@@ -145,12 +190,16 @@ def report(db, plots_dir=None):
     Returns
     -------
     str
+
+    Raises
+    ------
+    DatabaseError
+        ``db`` is missing, or not an OpenMDAO recorder database (see :func:`check_database`).
     """
     from astpe_mdao.optimize import runfile
 
     db = Path(db)
-    if not db.is_file():
-        raise FileNotFoundError(f"no recorder database at {db}")
+    check_database(db)
     lines = [f"recorder database: {db}"]
     ranks = runfile.rank_files(db)
     if len(ranks) > 1:
@@ -158,7 +207,11 @@ def report(db, plots_dir=None):
         db = runfile.merge_files(db)
         lines.append(f"  {len(ranks)} rank files ({', '.join(p.name for p in ranks)}) merged "
                      f"into {db}")
-    reader = om.CaseReader(str(db))
+    try:
+        reader = om.CaseReader(str(db))
+    except Exception as exc:  # e.g. a recorder file of a format this OpenMDAO cannot read
+        why = (str(exc).strip().splitlines() or [type(exc).__name__])[-1]
+        raise DatabaseError(f"{db}: OpenMDAO cannot read the recorder file ({why})") from None
     sources = reader.list_sources(out_stream=None)
     lines.append("sources: " + ", ".join(sources))
     for src in sources:
