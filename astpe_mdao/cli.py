@@ -285,12 +285,10 @@ def _write_outputs(case, status, values, extra, db, folder):
 
 def _print_values(case, status, code, values, message=None):
     """Print the status line (stderr on failure), an optional message and the study outputs."""
-    from astpe_mdao.case import OUTPUTS
-
     print(f"{case.name}: {status}", file=sys.stdout if code == EXIT_OK else sys.stderr)
     if message:
         print(f"  {message}")
-    for name in OUTPUTS[case.study]:
+    for name in case.definition.outputs:
         if name in values:
             v = values[name]
             print(f"  {name:<22} {_fmt(v['value']):>14}  {v['units'] or ''}")
@@ -318,10 +316,7 @@ def cmd_run(args):
             if case.driver.type == "none":
                 prob.run_model()
                 prob.record("final")
-                if case.study == "sem":
-                    extra = _sem_analyses(prob, case)
-                if case.study == "tps":
-                    extra = _tps_analyses(prob, case)
+                extra = case.definition.post_run(prob, case)
             else:
                 result = prob.run_driver()
                 if case.driver.type == "doe":
@@ -352,64 +347,6 @@ def cmd_run(args):
     return code
 
 
-def _sem_analyses(prob, case):
-    """Study sem: the control-effectiveness sweep (Figure 13) and the trim check."""
-    import numpy as np
-
-    from astpe_mdao.problem import control_sweep, trim_check
-
-    an = case.analysis
-    out = {}
-    if an.control_sweep:
-        out["control_effectiveness"] = control_sweep(prob, an.control_sweep)
-    if an.trim:
-        out["trim"] = trim_check(prob, an.mass, an.load_factor)
-        t = out["trim"]
-        print(f"trim: {t['status']}" + (f" at alpha = {np.degrees(t['alpha']):.3f} deg, delta = "
-                                         f"{np.degrees(t['delta']):.3f} deg"
-                                         if t["status"] == "trimmed" else ""))
-    return out
-
-
-def _tps_analyses(prob, case):
-    """Study tps: the minimum-mass optimisation from a uniform initial design (Figures 19-20)."""
-    import numpy as np
-
-    from astpe_mdao.errors import AstpeAnalysisError
-    from astpe_mdao.thermal.sizing import minimum_mass
-
-    c = case.vehicle.tps
-    pr = prob.model.problem_
-    t_init = c.initial_thickness
-    if t_init is None:
-        t_init = float(np.max(np.real(prob.get_val("tps_thickness"))))
-    try:
-        m0 = float(np.sum(np.real(pr.patch_masses(np.full(pr.n_points, t_init)))))
-        r = minimum_mass(pr, t_init, n_shape=c.n_shape, t_min=c.min_thickness)
-    except AstpeAnalysisError as exc:
-        return {"tps_optimisation": {"status": f"{type(exc).__name__}: {exc.reason}"}}
-    m1 = float(np.real(r.mass_tps))
-    ins0 = sum(p.area for p in pr.patches) * float(np.real(pr.rho_sized)) * t_init
-    ins1 = float(np.sum([p.area * np.mean(np.real(r.thickness)[pr.point_patch == i])
-                         for i, p in enumerate(pr.patches)]) * np.real(pr.rho_sized))
-    out = {"status": "ok", "initial_thickness": t_init, "initial_mass": m0, "mass": m1,
-           "reduction_percent": 100.0 * (1.0 - m1 / m0), "iterations": r.iterations,
-           "sized_layer_mass_initial": ins0, "sized_layer_mass": ins1,
-           "sized_layer_reduction_percent": 100.0 * (1.0 - ins1 / ins0),
-           "patch_thickness": [float(v) for v in np.real(r.patch_thickness)],
-           "point_thickness": [float(v) for v in np.real(r.thickness)],
-           "coefficients": np.real(r.coefficients).tolist(),
-           "T_bond_max": [float(v) for v in np.real(r.T_bond_max)],
-           "T_surf_max": [float(v) for v in np.real(r.T_surf_max)],
-           "bondline_limit": float(pr.bondline_limit), "surface_limit": float(pr.surface_limit),
-           "history": r.history}
-    print(f"TPS minimum mass: {m1:.3f} kg against {m0:.3f} kg for the uniform initial design "
-          f"(-{out['reduction_percent']:.1f} %; the sized layer {ins1:.3f} kg against "
-          f"{ins0:.3f} kg, -{out['sized_layer_reduction_percent']:.1f} %), {r.iterations} "
-          f"SLSQP iterations; every bondline <= {pr.bondline_limit:.1f} K")
-    return {"tps_optimisation": out}
-
-
 def _mpi_comm():
     """MPI.COMM_WORLD when launched by mpirun/mpiexec with more than one rank, else None."""
     if not any(k in os.environ for k in _MPI_ENV):
@@ -422,6 +359,26 @@ def _mpi_comm():
             "pip install -e '.[mpi]'"
         ) from exc
     return MPI.COMM_WORLD if MPI.COMM_WORLD.size > 1 else None
+
+
+def _check_optimize_out_dir(out, resume, case_path):
+    """DIR of astpe optimize: with --resume a folder (its run file is checked on reading), else
+    checked as for astpe run (see :func:`_check_out_dir`)."""
+    if not resume:
+        _check_out_dir(out, case_path)
+    elif out.exists() and not out.is_dir():
+        raise UsageError(f"{out}: exists and is not a folder (the output folder DIR)")
+
+
+def _fresh_dir(out):
+    """An empty DIR for a new run file (an earlier DIR, checked by :func:`_check_out_dir`, is
+    removed)."""
+    try:
+        if out.exists():
+            shutil.rmtree(out)
+        out.mkdir(parents=True)
+    except OSError as exc:
+        raise UsageError(f"{out}: cannot write the output folder DIR ({_why(exc)})") from None
 
 
 def cmd_optimize(args):
@@ -441,10 +398,7 @@ def cmd_optimize(args):
         )
         return EXIT_CASE
     out = _out_dir(case, args.out)
-    if args.resume and out.exists() and not out.is_dir():
-        raise UsageError(f"{out}: exists and is not a folder (the output folder DIR)")
-    if not args.resume:
-        _check_out_dir(out, case.path)
+    _check_optimize_out_dir(out, args.resume, case.path)
     db = out / "cases.sql"
     comm = _mpi_comm()
     rank, size = (0, 1) if comm is None else (comm.rank, comm.size)
@@ -472,13 +426,7 @@ def cmd_optimize(args):
         if code != EXIT_OK:
             return code
         if root:
-            try:
-                if out.exists():
-                    shutil.rmtree(out)
-                out.mkdir(parents=True)
-            except OSError as exc:
-                raise UsageError(f"{out}: cannot write the output folder DIR ({_why(exc)})"
-                                 ) from None
+            _fresh_dir(out)
         barrier()
     prob = build_problem(case, recorder_path=db, comm=comm)
     if args.resume:
@@ -557,11 +505,13 @@ def cmd_sensitivities(args):
     import openmdao.api as om
 
     from astpe_mdao.post.sensitivities import sensitivities, write
+    from astpe_mdao.studies import all_studies
 
     case = _load(args.case)
-    if case.study != "sem":
+    if not case.definition.sensitivities:
+        have = " or ".join(f"'{s.name}'" for s in all_studies() if s.sensitivities)
         print(f"error: {args.case}: study '{case.study}' has no sensitivities (only study "
-              "'sem')", file=sys.stderr)
+              f"{have})", file=sys.stderr)
         return EXIT_CASE
     out = Path(args.out) if args.out else Path("out") / f"{case.name}_sensitivities"
     _check_out_dir(out, case.path)

@@ -7,24 +7,23 @@ from astpe_mdao.post.plots import _plt
 
 def combustor_profiles(case, values, path):
     """Re-solve the combustor at the run's final inputs and plot its profiles."""
-    from astpe_mdao.case import INPUTS, combustor_spec
     from astpe_mdao.chemistry.mechanism import load_mechanism
     from astpe_mdao.vehicle.combustor import run_combustor
 
     c = case.vehicle.combustor
     v = {}
-    for name, (key, _) in INPUTS["combustor"].items():
+    for name, (key, _) in case.definition.inputs.items():
         v[name] = getattr(c, key.rsplit(".", 1)[1])
         if name in values:
             v[name] = float(np.ravel(values[name]["value"])[0])
-    spec = combustor_spec(case.data["vehicle"])
+    spec = case.definition.combustor_spec(case.data["vehicle"])
     from dataclasses import replace
 
-    from astpe_mdao.components.combustor import _SPEC_INPUTS
+    from astpe_mdao.components.combustor import SPEC_INPUTS
 
     # the geometry and injection inputs at the run's final values (a DOE or optimisation)
     spec = replace(spec, **{k: float(np.ravel(values[k]["value"])[0])
-                            for k in _SPEC_INPUTS if k in values})
+                            for k in SPEC_INPUTS if k in values})
     r = run_combustor(spec, v["p_in"], v["T_in"], v["M_in"], v["phi"], v["area_ratio"],
                       mixing_length=v["mixing_length"],
                       mixing_efficiency=v["mixing_efficiency"], rtol=c.rtol, n_out=c.n_out)
