@@ -265,7 +265,10 @@ def test_tps_case_sizes_optimises_and_plots(tmp_path, capsys):
     assert o["status"] == "ok" and o["mass"] < o["initial_mass"]
     assert max(o["T_bond_max"]) <= o["bondline_limit"] + 0.01
     assert max(o["T_surf_max"]) <= o["surface_limit"]
-    assert "TPS minimum mass" in capsys.readouterr().out
+    text = capsys.readouterr().out
+    # the optimised mass and the size-to-limit mass_tps are told apart (issue 16)
+    assert "TPS minimum-mass optimisation (thickness shape functions, summary " in text
+    assert "mass_tps below is the size-to-limit design" in text
     assert sorted(p.name for p in (out / "plots").glob("*.png")) == [
         "fig19_tps_thickness.png", "fig20_tps_history.png"]
 
