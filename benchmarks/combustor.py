@@ -15,7 +15,7 @@ Run with ``OPENBLAS_NUM_THREADS=1 python benchmarks/combustor.py`` (optionally n
    is the reference for the speed target. A variant that takes over ``BUDGET`` (60 s) is
    abandoned and reported as failed.
 2. **ours, real**: :func:`astpe_mdao.vehicle.combustor.solve_combustor` (RODAS4 Rosenbrock with
-   the analytic Jacobian, :mod:`astpe_mdao.chemistry.stiff`).
+   the analytic Jacobian, :mod:`astpe_mdao.numerics.stiff`).
 3. **ours, complex step**: the same call with the entry temperature T0 + 1e-30 i; the
    imaginary part of the exit state over 1e-30 is d(exit)/dT0.
 

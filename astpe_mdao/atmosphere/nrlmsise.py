@@ -49,7 +49,6 @@ import functools
 
 import numpy as np
 
-from astpe_mdao import csmath
 from astpe_mdao.atmosphere.us76 import (
     GAMMA,
     R_AIR,
@@ -63,6 +62,7 @@ from astpe_mdao.atmosphere.us76 import (
     sutherland,
     us76,
 )
+from astpe_mdao.numerics import csmath
 
 K_BOLTZMANN = 1.380649e-23
 """Boltzmann constant [J/K] (CODATA 2018, exact)."""

@@ -27,8 +27,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from astpe_mdao import csmath
 from astpe_mdao.errors import AtmosphereRangeError
+from astpe_mdao.numerics import csmath
 
 # --- Defining constants (USSA76 Table 2 / Section 1.2; reference section 1.1 [V]) -------------
 G0 = 9.80665

@@ -6,7 +6,7 @@ Ideal gas at fixed pressure p; the state is (T, Y_1..Y_K):
 
 (h_k specific enthalpies including formation, c_p the mixture specific heat; e.g. Kee, Coltrin
 and Glarborg, *Chemically Reacting Flow*, 2003, section 9.2), integrated by the complex-safe
-Rosenbrock solver :func:`astpe_mdao.chemistry.stiff.solve_stiff` with the analytic Jacobian of
+Rosenbrock solver :func:`astpe_mdao.numerics.stiff.solve_stiff` with the analytic Jacobian of
 :func:`astpe_mdao.chemistry.kinetics.mass_source_jacobian` (constant pressure) and the exact
 temperature row below. The ignition delay is the time of the largest dT/dt (Cantera's usual
 definition in its examples), located on the solver's dense output.
@@ -18,8 +18,8 @@ import numpy as np
 
 from astpe_mdao.chemistry.kinetics import mass_source, mass_source_jacobian
 from astpe_mdao.chemistry.mechanism import GAS_CONSTANT
-from astpe_mdao.chemistry.stiff import solve_stiff
 from astpe_mdao.chemistry.thermo import thermo_all
+from astpe_mdao.numerics.stiff import solve_stiff
 
 
 def _dcp_R_dT(mech, T):

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from astpe_mdao.csmath import result_dtype
+from astpe_mdao.numerics.csmath import result_dtype
 
 
 def prep(*args):

@@ -37,7 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-from astpe_mdao.csmath import cs_abs, is_complex, real
+from astpe_mdao.numerics.csmath import cs_abs, is_complex, real
 
 # Four-point Gauss-Legendre rule on [0, 1]: exact for polynomials up to degree 7, so the element
 # integrals of products of cubics (degree 6) are exact (Abramowitz and Stegun, Table 25.4).

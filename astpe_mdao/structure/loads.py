@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from astpe_mdao.csmath import cs_abs, cs_max, cs_min, real
+from astpe_mdao.numerics.csmath import cs_abs, cs_max, cs_min, real
 
 from . import _checks
 

@@ -20,7 +20,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from astpe_mdao.csmath import cs_interp
+from astpe_mdao.numerics.csmath import cs_interp
 
 from . import _checks
 

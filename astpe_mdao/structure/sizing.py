@@ -26,8 +26,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from astpe_mdao.csmath import cs_abs, cs_max, real, result_dtype
 from astpe_mdao.errors import SizingError
+from astpe_mdao.numerics.csmath import cs_abs, cs_max, real, result_dtype
 
 from . import _checks
 from .loads import G0, Envelope, MassDistribution, beam_loads, envelope, mass_distribution

@@ -87,7 +87,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from astpe_mdao.csmath import is_complex, real
+from astpe_mdao.numerics.csmath import is_complex, real
 
 SIGMA = 5.670374419e-8  # Stefan-Boltzmann constant, W/(m^2 K^4), CODATA 2018 (exact in SI 2019)
 _THETA = {"backward_euler": 1.0, "crank_nicolson": 0.5}

@@ -47,7 +47,8 @@ at 6.5 km/s, 60 km rho2/rho1 = 15.3, T_e = 6000 K (perfect gas 21300 K), table a
 Cantera shock agree to 1e-4, Fay-Riddell 4.5 % above Sutton-Graves.
 
 Everything is vectorised and complex-step safe (branches decided on real parts,
-:mod:`astpe_mdao.csmath`); bad arguments raise ``ValueError`` naming the argument and value.
+:mod:`astpe_mdao.numerics.csmath`); bad arguments raise ``ValueError`` naming the argument and
+value.
 """
 
 from collections.abc import Callable, Mapping
@@ -56,7 +57,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from astpe_mdao.atmosphere import us76
-from astpe_mdao.csmath import cs_max, cs_min, real, result_dtype
 from astpe_mdao.gasdynamics import (
     normal_shock,
     oblique_shock,
@@ -64,6 +64,7 @@ from astpe_mdao.gasdynamics import (
     prandtl_meyer_inverse,
     taylor_maccoll,
 )
+from astpe_mdao.numerics.csmath import cs_max, cs_min, real, result_dtype
 from astpe_mdao.vehicle.inlet import R_AIR
 from astpe_mdao.vehicle.viscous import eckert, sutherland_viscosity
 
@@ -338,7 +339,7 @@ def equilibrium_normal_shock(p1, T1, V):
     h2 = h1 + V^2/2 (1 - eps^2), and eps = rho1/rho_eq(p2, h2) is solved for eps by Newton's
     method on the real parts (slope by a real central difference), followed by three Newton
     steps in complex arithmetic with that real slope, which converge the complex-step
-    perturbation (Martins, Sturdza and Alonso 2003, sec. 4; as :func:`astpe_mdao.csmath.
+    perturbation (Martins, Sturdza and Alonso 2003, sec. 4; as :func:`astpe_mdao.numerics.csmath.
     scalar_root`, vectorised). Upstream h1, rho1 from the (p, T) table.
 
     Parameters

@@ -6,9 +6,10 @@ The numbers live in ``data/tps_materials.toml``: one row per property value with
 confirm them against TPSX or NASA RP-1289 before design use.
 
 Property functions ``k(T)``, ``rho(T)``, ``cp(T)`` accept scalar or array ``T`` in K, real or
-complex (complex step): tables are piecewise linear in T (``astpe_mdao.csmath.cs_interp``) and
-held constant outside the tabulated range (zero slope there; a modelling choice of this module,
-to avoid extrapolating sparse tables); decisions use real parts only. A ``range = [lo, hi]`` of
+complex (complex step): tables are piecewise linear in T
+(``astpe_mdao.numerics.csmath.cs_interp``) and held constant outside the tabulated range (zero
+slope there; a modelling choice of this module, to avoid extrapolating sparse tables); decisions
+use real parts only. A ``range = [lo, hi]`` of
 the source is used through its midpoint for properties and its lower end for temperature limits.
 
 Effective layers of the concepts (models of this module; their parameters are in the data file):
@@ -35,7 +36,7 @@ from importlib import resources
 
 import numpy as np
 
-from astpe_mdao.csmath import cs_interp
+from astpe_mdao.numerics.csmath import cs_interp
 
 SIGMA = 5.670374419e-8
 """Stefan-Boltzmann constant, W/(m^2 K^4) (CODATA 2018, exact from the SI defining constants)."""

@@ -33,8 +33,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.polynomial import legendre
 
-from astpe_mdao.csmath import cs_max, real
 from astpe_mdao.errors import AstpeAnalysisError
+from astpe_mdao.numerics.csmath import cs_max, real
 from astpe_mdao.thermal.conduction import Layer, Table, solve_slab
 from astpe_mdao.thermal.materials import concept
 

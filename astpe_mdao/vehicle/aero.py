@@ -39,7 +39,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from astpe_mdao.csmath import cs_interp, cs_max, cs_min, cs_where, real
+from astpe_mdao.numerics.csmath import cs_interp, cs_max, cs_min, cs_where, real
 from astpe_mdao.vehicle.inlet import R_AIR
 from astpe_mdao.vehicle.shock_expansion import blend_weight, march
 from astpe_mdao.vehicle.viscous import panel_friction

@@ -32,8 +32,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from astpe_mdao.chemistry.mechanism import GAS_CONSTANT
-from astpe_mdao.csmath import cs_where, real
 from astpe_mdao.errors import AstpeAnalysisError
+from astpe_mdao.numerics.csmath import cs_where, real
 from astpe_mdao.vehicle.inlet import R_AIR
 
 #: Universal gas constant, J/(kmol K), the chemistry package's (Cantera's) value.
@@ -566,7 +566,7 @@ class _CompiledSegment:
         return addp, addc
 
     def pair(self):
-        """(fun, jac, attempt, dfdt) for :func:`~astpe_mdao.chemistry.stiff.solve_stiff`.
+        """(fun, jac, attempt, dfdt) for :func:`~astpe_mdao.numerics.stiff.solve_stiff`.
 
         ``dfdt`` is the exact partial derivative in sigma (the duct's and the mixing profile's
         x dependence, :func:`~astpe_mdao.vehicle.combustor_kernels.flow_jacobian`), so that the
@@ -729,7 +729,7 @@ def solve_combustor(
     (rtol 1e-10) solves to about 1e-5 of the output per unit relative change of the input, at
     rtol 1e-6 as at 1e-10, i.e. to the differences' own truncation error.
     """
-    from astpe_mdao.chemistry.stiff import solve_stiff
+    from astpe_mdao.numerics.stiff import solve_stiff
 
     Y0 = np.asarray(entry["Y"])
     T0, p0 = entry["T"], entry["p"]

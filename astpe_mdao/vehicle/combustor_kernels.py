@@ -563,7 +563,7 @@ def _lusolve(G, piv, b):
 def rosenbrock_attempt(t, h, y, f0, J, ft, use_ft, ta, tc, alpha, gam_i, gamma, m, e, rtol,
                        atol, segf, addp, addc, Yadd, heat, frozen, kd, Wk, c_min, K, y_new,
                        f_new):
-    """One Rosenbrock step attempt of :func:`astpe_mdao.chemistry.stiff.solve_stiff` (its
+    """One Rosenbrock step attempt of :func:`astpe_mdao.numerics.stiff.solve_stiff` (its
     module docstring: C-form stages, error norm on real parts) for the segment RHS.
 
     Writes the stages into ``K`` (s, n) and, when the error norm is <= 1, the new state into

@@ -36,10 +36,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from astpe_mdao.csmath import cs_where, real, scalar_root
 from astpe_mdao.errors import InletUnstartError, NozzleShockError
 from astpe_mdao.gasdynamics import normal_shock, oblique_shock
 from astpe_mdao.gasdynamics.expansion import prandtl_meyer, prandtl_meyer_inverse
+from astpe_mdao.numerics.csmath import cs_where, real, scalar_root
 from astpe_mdao.vehicle.aero import _lump
 from astpe_mdao.vehicle.nozzle.sern import sern_flow
 from astpe_mdao.vehicle.viscous import panel_friction

@@ -40,8 +40,8 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from astpe_mdao.csmath import cs_where, real
 from astpe_mdao.errors import GeometryError
+from astpe_mdao.numerics.csmath import cs_where, real
 from astpe_mdao.vehicle.inlet import inlet_geometry
 from astpe_mdao.vehicle.waverider.vwa import _lower as _vwa_lower
 from astpe_mdao.vehicle.waverider.vwa import (

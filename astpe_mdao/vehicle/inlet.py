@@ -45,7 +45,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from astpe_mdao.csmath import cs_max, cs_min
 from astpe_mdao.errors import (
     AstpeAnalysisError,
     GeometryError,
@@ -53,6 +52,7 @@ from astpe_mdao.errors import (
     ShockDetachedError,
 )
 from astpe_mdao.gasdynamics import area_ratio, isentropic, normal_shock, oblique_shock
+from astpe_mdao.numerics.csmath import cs_max, cs_min
 
 #: Specific gas constant of air, J/(kg K): R* = 8314.32 J/(kmol K) over M0 = 28.9644 kg/kmol,
 #: US Standard Atmosphere 1976 (NASA-TM-X-74335), the value the atmosphere model uses.

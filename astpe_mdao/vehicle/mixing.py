@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from astpe_mdao.csmath import cs_where, real
+from astpe_mdao.numerics.csmath import cs_where, real
 
 #: Henry and Anderson constants of the Rogers profile as printed in the paper (eq. 14).
 ROGERS = {"a": 1.1703, "b": 0.62925, "c": 0.42632, "d": 1.4615, "f": 0.32655}

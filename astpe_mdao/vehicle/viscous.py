@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from astpe_mdao.csmath import cs_max, cs_min
+from astpe_mdao.numerics.csmath import cs_max, cs_min
 from astpe_mdao.vehicle.inlet import R_AIR
 
 # US Standard Atmosphere 1976 (NOAA-S/T 76-1562), eq. 51: mu = beta T^(3/2) / (T + S) (as in

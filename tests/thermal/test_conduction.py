@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from scipy.special import erfc, erfcx
 
-from astpe_mdao.csmath import cs_interp
+from astpe_mdao.numerics.csmath import cs_interp
 from astpe_mdao.thermal.conduction import (
     SIGMA,
     Layer,

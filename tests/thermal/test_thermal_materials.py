@@ -6,7 +6,7 @@ from importlib import resources
 import numpy as np
 import pytest
 
-from astpe_mdao.csmath import complex_step
+from astpe_mdao.numerics.csmath import complex_step
 from astpe_mdao.thermal import materials as m
 
 EXPECTED = {

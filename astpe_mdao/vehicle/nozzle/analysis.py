@@ -26,9 +26,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from astpe_mdao.csmath import cs_arctan2, cs_interp, cs_where, real, result_dtype
 from astpe_mdao.errors import ConvergenceError, NozzleFlowError
 from astpe_mdao.gasdynamics.expansion import nu_max, prandtl_meyer, prandtl_meyer_inverse
+from astpe_mdao.numerics.csmath import cs_arctan2, cs_interp, cs_where, real, result_dtype
 from astpe_mdao.vehicle.nozzle.moc import MOCMesh, _state, throat_fluxes, wall_axial_force
 
 __all__ = ["WallNozzleFlow", "piecewise_linear_wall", "wall_nozzle_flow"]

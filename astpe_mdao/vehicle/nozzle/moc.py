@@ -58,9 +58,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from astpe_mdao.csmath import cs_where, real, result_dtype
 from astpe_mdao.gasdynamics.expansion import prandtl_meyer, prandtl_meyer_inverse
 from astpe_mdao.gasdynamics.isentropic_flow import isentropic
+from astpe_mdao.numerics.csmath import cs_where, real, result_dtype
 
 __all__ = [
     "MOCMesh",

@@ -90,9 +90,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from astpe_mdao.csmath import cs_arctan2, real, result_dtype, scalar_root
 from astpe_mdao.errors import NozzleFlowError, NozzleShockError
 from astpe_mdao.gasdynamics.expansion import nu_max, prandtl_meyer, prandtl_meyer_inverse
+from astpe_mdao.numerics.csmath import cs_arctan2, real, result_dtype, scalar_root
 from astpe_mdao.vehicle.nozzle.analysis import _wall_point, check_wall_start, piecewise_linear_wall
 from astpe_mdao.vehicle.nozzle.moc import _state, throat_fluxes
 
@@ -403,7 +403,7 @@ def sern_flow(ramp, x_end, mach_entry, p_ext, cowl_length, gamma=1.4, n=30, heig
 
     def boundary_nu(km, guess):
         """nu of a boundary point on the incoming C- (K- = km) where the jet's pressure equals
-        p_fun(theta), theta = km - nu (:func:`~astpe_mdao.csmath.scalar_root`: complex-step
+        p_fun(theta), theta = km - nu (:func:`~astpe_mdao.numerics.csmath.scalar_root`: complex-step
         safe)."""
         def f(v):
             if not 0.0 < v.real < nmax:

@@ -56,7 +56,6 @@ from functools import lru_cache
 
 import numpy as np
 
-from astpe_mdao.csmath import cs_abs, real, result_dtype
 from astpe_mdao.errors import AstpeAnalysisError, GeometryError, ShockDetachedError
 from astpe_mdao.gasdynamics._util import first_index
 from astpe_mdao.gasdynamics.expansion import _nu, nu_max, prandtl_meyer_inverse
@@ -66,6 +65,7 @@ from astpe_mdao.gasdynamics.shocks import (
     _tan_theta,
     _tan_theta_and_slope,
 )
+from astpe_mdao.numerics.csmath import cs_abs, real, result_dtype
 
 #: Upper bound of the centreline wedge angle, rad. The detachment angle of a wedge in a gas with
 #: gamma = 1.4 tends to 45.58 deg as M -> infinity (NACA Report 1135 eq. 168, chart 2), so no

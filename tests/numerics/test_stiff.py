@@ -1,4 +1,4 @@
-"""Tests of the Rosenbrock (RODAS) stiff integrator ``astpe_mdao.chemistry.stiff``.
+"""Tests of the Rosenbrock (RODAS) stiff integrator ``astpe_mdao.numerics.stiff``.
 
 References: Robertson's problem and Van der Pol's equation as in Hairer and Wanner, *Solving ODEs
 II* (1996), sections IV.1 and IV.10, solved independently with scipy's Radau IIA at tight
@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from astpe_mdao.chemistry.stiff import solve_stiff
 from astpe_mdao.errors import ConvergenceError
+from astpe_mdao.numerics.stiff import solve_stiff
 
 H_CS = 1e-30
 

@@ -1,9 +1,9 @@
-"""Complex-step helpers (astpe_mdao.csmath)."""
+"""Complex-step helpers (astpe_mdao.numerics.csmath)."""
 
 import numpy as np
 import pytest
 
-from astpe_mdao.csmath import scalar_root
+from astpe_mdao.numerics.csmath import scalar_root
 
 
 def test_scalar_root_real_and_its_complex_step():
