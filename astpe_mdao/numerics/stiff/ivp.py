@@ -112,6 +112,7 @@ def solve_stiff(fun, jac, t_span, y0, *, rtol=1e-6, atol=1e-12, first_step=None,
         stepper = RosenbrockStepper(tab, fun, jac, dfdt, attempt, n, cplx, rtol, atol, span,
                                     t_end, autonomous=autonomous, adaptive=adaptive,
                                     max_steps=max_steps, J0=J0)
+        dense_coef = stepper.dense_coef
         status, message = 0, "reached the end of t_span"
         while True:
             J, ft = stepper.derivatives(t, y, f0)
@@ -119,8 +120,8 @@ def solve_stiff(fun, jac, t_span, y0, *, rtol=1e-6, atol=1e-12, first_step=None,
             t_new = t_end if last else t + h
             t_stop = None
             if locator.events:
-                t_stop = locator.step(t, h, t_new, y, y_new, stepper.dense_coef)
-            output.add_step(t, h, t_new, y, y_new, f_new, last, t_stop, stepper.dense_coef)
+                t_stop = locator.step(t, h, t_new, y, y_new, dense_coef)
+            output.add_step(t, h, t_new, y, y_new, f_new, last, t_stop, dense_coef)
             if t_stop is not None:
                 status, message = 1, "a terminal event occurred"
                 break

@@ -117,12 +117,13 @@ class RosenbrockStepper:
             The state and f at the step's end.
         """
         self.dcoef = None
-        ayr = np.abs(y.real) if self.attempt is None else None
-        t_end, adaptive = self.t_end, self.adaptive
+        compiled = self.attempt is not None
+        ayr = None if compiled else np.abs(y.real)
+        t_end, adaptive, max_steps = self.t_end, self.adaptive, self.max_steps
         while True:  # until accepted
-            if self.nacc + self.nrej >= self.max_steps:
+            if self.nacc + self.nrej >= max_steps:
                 raise ConvergenceError(
-                    f"stiff solver: max_steps={self.max_steps} exceeded at t={t:.6g} "
+                    f"stiff solver: max_steps={max_steps} exceeded at t={t:.6g} "
                     f"(step h={h:.3g}, t_end={t_end:.6g})")
             last = t + h >= t_end - 4 * _EPS * abs(t_end)
             if last:
@@ -131,7 +132,7 @@ class RosenbrockStepper:
                 raise ConvergenceError(
                     f"stiff solver: step size underflow at t={t:.10g} (step h={h:.3g}); "
                     "repeated error-test failures, non-finite f or singular matrix")
-            if self.attempt is not None:
+            if compiled:
                 ok, err = self._attempt_compiled(t, h, y, f0, J, ft)
             else:
                 ok, err = self._attempt(t, h, y, f0, J, ft, ayr)
@@ -232,7 +233,8 @@ class RosenbrockStepper:
         """The stages k_i into ``K`` with the LU of G: returns (y_new, error vector)."""
         tab, rows, K = self.tab, self.rows, self.K
         alpha, gam_i, new_f = tab.alpha, tab.gamma_i, tab.new_f
-        getrs, fun = self.getrs, self.fun
+        getrs, fun, ac_rows, k_heads = self.getrs, self.fun, self.ac_rows, self.k_heads
+        inplace, nfev = self.inplace, 0
         self.ac[1] = tab.c * (1.0 / h)
         for i in range(self.s):
             ki = rows[i]
@@ -240,11 +242,11 @@ class RosenbrockStepper:
                 fi = f0
                 ki[:] = f0
             else:
-                r2 = _dot(self.ac_rows[i], self.k_heads[i])  # [a_i. k, c_i. k / h]
+                r2 = _dot(ac_rows[i], k_heads[i])  # [a_i. k, c_i. k / h]
                 if new_f[i]:
                     arg = y + r2[0]
                     fi = fun(t + alpha[i] * h, arg)
-                    self.nfev += 1
+                    nfev += 1
                 np.add(r2[1], fi, out=ki)
             if ft is not None and gam_i[i] != 0.0:
                 ki += (h * gam_i[i]) * ft
@@ -253,10 +255,11 @@ class RosenbrockStepper:
                 x = xr[:, 0] + 1j * xr[:, 1]
             else:
                 x = getrs(lu, piv, ki, overwrite_b=True)[0]
-            if self.inplace is None:
-                self.inplace = np.shares_memory(x, K)
-            if not self.inplace:
+            if inplace is None:
+                inplace = self.inplace = np.shares_memory(x, K)
+            if not inplace:
                 ki[:] = x
+        self.nfev += nfev
         if self.stiffly:
             return arg + rows[-1], rows[-1]
         return y + _dot(tab.m, K), _dot(tab.e, K)
