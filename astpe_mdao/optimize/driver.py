@@ -385,183 +385,15 @@ class DESSQPDriver(Driver):
         run_file = self._run_file() if root else None
         if run_file is not None:
             runfile.write_settings(run_file, settings)
-        state = {"phase": "DE", "gen": 0, "x": None, "out": None}
-        lo, hi = self._bounds[:, 0], self._bounds[:, 1]
-        good = {"outputs": model._outputs.asarray(copy=True)}
-        t_start = time.perf_counter()
-
-        def analyse(x: np.ndarray, need_model: bool = False):
-            """Run the model at ``x`` (recorded); return ``(f, g)`` or raise AnalysisError.
-
-            ``need_model``: the caller needs the model at ``x`` (totals), so a result served
-            from a resumed run's file is not enough.
-            """
-            x = np.asarray(x, dtype=float)
-            if state["x"] is not None and np.array_equal(x, state["x"]):
-                if state["out"] is None:
-                    raise om.AnalysisError("analysis failed at this point")
-                return state["out"]
-            if resume is not None and not need_model:
-                hit = resume.cache.get(x.tobytes())
-                if hit is not None:
-                    resume.reused += 1
-                    if hit[0] == "failed":
-                        raise om.AnalysisError(hit[1])
-                    return hit[1], hit[2]
-            state["x"], state["out"] = x.copy(), None
-            # The design variables are outputs too (of the auto-IVC): reset first, then set.
-            model._outputs.set_val(good["outputs"])
-            self._set_x(np.clip(x, lo, hi))
-            failed, out = None, None
-            coord = f"{state['phase']}|gen{state['gen']}|r{rank}"
-            with RecordingDebugging(coord, self.iter_count, self):
-                try:
-                    model.run_solve_nonlinear()
-                    out = self._response_values()
-                    if math.isnan(out[0]) or np.any(np.isnan(out[1])):
-                        failed = om.AnalysisError("the objective or a constraint is NaN")
-                except om.AnalysisError as exc:
-                    failed = exc
-                except BaseException as exc:
-                    # Interrupted (Ctrl-C, ...): OpenMDAO still records the case on the way
-                    # out; mark it so that a resume analyses this point again.
-                    self._case_meta = (False, runfile.evaluation_message(
-                        state["phase"], state["gen"], rank, x,
-                        reason=f"interrupted: {type(exc).__name__}", interrupted=True,
-                    ))
-                    raise
-                if failed is None:
-                    msg = runfile.evaluation_message(
-                        state["phase"], state["gen"], rank, x, out[0], out[1]
-                    )
-                else:
-                    reason = getattr(failed, "reason", None) or str(failed)
-                    msg = runfile.evaluation_message(
-                        state["phase"], state["gen"], rank, x, reason=reason
-                    )
-                self._case_meta = (failed is None, msg)
-            self._case_meta = None
-            self.iter_count += 1
-            if failed is not None:
-                raise failed
-            good["outputs"] = model._outputs.asarray(copy=True)
-            state["out"] = out
-            return out
-
-        def outcome(x):
-            """``(f, g)`` of ``x``, or None when its analysis fails."""
-            try:
-                f, g = analyse(x)
-            except om.AnalysisError:
-                return None
-            return f, np.asarray(g, dtype=float)
-
-        def batch(points: np.ndarray) -> list:
-            """Evaluate a generation, its members spread over the ranks; every rank gets all."""
-            if comm is None:
-                return [outcome(x) for x in points]
-            mine, error = [], None
-            for i, x in enumerate(points):
-                if i % size == rank and error is None:
-                    try:
-                        mine.append((i, outcome(x)))
-                    except Exception as exc:  # re-raised on every rank, so none waits forever
-                        error = f"rank {rank}, member {i}: {type(exc).__name__}: {exc}"
-                        raised = exc
-            parts = comm.allgather((mine, error))
-            errors = [e for _, e in parts if e is not None]
-            if errors:
-                if error is not None:
-                    raise raised
-                raise RuntimeError("analysis error on another rank: " + "; ".join(errors))
-            merged = [None] * len(points)
-            for part, _ in parts:
-                for i, o in part:
-                    merged[i] = o
-            return merged
-
-        def collective(fn):
-            """Run a local search on rank 0 and give its record to every rank."""
-            if comm is None:
-                return fn()
-            result = None
-            if root:
-                try:
-                    result = ("ok", fn())
-                except Exception as exc:  # noqa: BLE001 - re-raised on every rank below
-                    result = ("error", f"{type(exc).__name__}: {exc}")
-                    err = exc
-            result = comm.bcast(result, root=0)
-            if result[0] == "error":
-                if root:
-                    raise err
-                raise RuntimeError(f"local search failed on rank 0: {result[1]}")
-            return result[1]
-
-        jmap = None
-
-        def totals(x: np.ndarray) -> np.ndarray:
-            """Total derivatives of (objective, constraints) w.r.t. the unscaled variables."""
-            nonlocal jmap
-            x = np.asarray(x, dtype=float)
-            if jmap is None:
-                jmap = self._jacobian_map()
-            hit = None if resume is None else resume.gradients.get(x.tobytes())
-            if hit is not None and (state["x"] is None or not np.array_equal(x, state["x"])):
-                resume.reused += 1
-                return hit, jmap
-            analyse(x, need_model=True)
-            of = self._objs_list + self._con_list
-            wrt = [name for name, *_ in self._dv_meta]
-            jac = np.atleast_2d(self._compute_totals(of=of, wrt=wrt, return_format="array"))
-            scale = np.concatenate([s for *_, s, _ in self._dv_meta])
-            jac = jac * scale[None, :]
-            if run_file is not None:
-                runfile.write_gradient(run_file, state["gen"], x, jac)
-            return jac, jmap
-
-        def phase(name: str, generation: int) -> None:
-            """Label the following analyses with the phase and generation."""
-            state["phase"], state["gen"] = name, generation
-
-        def checkpoint(st: dict) -> None:
-            """Record the complete generation (rank 0's file)."""
-            if run_file is not None:
-                runfile.write_checkpoint(
-                    run_file, st, st["engine"]["history"][-1], time.perf_counter() - t_start
-                )
-
-        bar = None
-        if root and opt["progress"] and sys.stderr.isatty():
-            from tqdm import tqdm
-
-            bar = tqdm(
-                total=opt["max_generations"] + 1,
-                initial=0 if resume is None else int(resume.state["engine"]["generation"]) + 1,
-                unit="gen",
-                desc="DE+SQP",
-                file=sys.stderr,
-                dynamic_ncols=True,
-            )
-
-        def progress(stats: dict) -> None:
-            """Advance the progress bar by one generation."""
-            if bar is not None:
-                bar.update(1)
-                bar.set_postfix(
-                    evals=stats["n_evaluations"],
-                    best=f"{stats['best']:.6g}",
-                    feasible=f"{stats['feasible_fraction']:.0%}",
-                    refresh=False,
-                )
-
+        ev = _Evaluator(self, model, comm, resume, run_file)
+        ev.bar = self._progress_bar(resume) if root else None
         has_cons = bool(self._con_list)
         try:
             res = hybrid_minimize(
-                lambda x: analyse(x)[0],
+                ev.objective,
                 self._bounds,
-                constraints=(lambda x: analyse(x)[1]) if has_cons else None,
-                x0=np.clip(self._x0(), lo, hi),
+                constraints=ev.constraints if has_cons else None,
+                x0=np.clip(self._x0(), ev.lo, ev.hi),
                 seed=opt["seed"],
                 pop_size=opt["pop_size"],
                 max_generations=opt["max_generations"],
@@ -575,32 +407,30 @@ class DESSQPDriver(Driver):
                 sqp=sqp,
                 sqp_maxiter=opt["sqp_maxiter"],
                 sqp_ftol=opt["sqp_ftol"],
-                jac=lambda x: totals(x)[0][0],
-                constraints_jac=(lambda x: (lambda j, m: m @ j[1:])(*totals(x)))
-                if has_cons
-                else None,
+                jac=ev.objective_jac,
+                constraints_jac=ev.constraints_jac if has_cons else None,
                 strategy=opt["strategy"],
                 F=opt["F"],
                 CR=opt["CR"],
                 feasibility_tol=opt["feasibility_tol"],
                 failure_exceptions=(om.AnalysisError,),
                 cv=opt["cv"],
-                phase_callback=phase,
-                batch_evaluate=batch,
-                collective=collective,
-                checkpoint=checkpoint,
+                phase_callback=ev.phase,
+                batch_evaluate=ev.batch,
+                collective=ev.collective,
+                checkpoint=ev.checkpoint,
                 resume=None if resume is None else resume.state,
-                generation_callback=progress,
+                generation_callback=ev.progress,
             )
         finally:
-            if bar is not None:
-                bar.close()
+            if ev.bar is not None:
+                ev.bar.close()
         self.hybrid_result = res
         self.n_evaluations, self.n_failures = res.n_evaluations, res.n_failures
-        phase("final", res.n_generations)
-        state["x"] = None
+        ev.phase("final", res.n_generations)
+        ev.x = None
         try:
-            analyse(res.x, need_model=True)
+            ev.analyse(res.x, need_model=True)
         except om.AnalysisError:
             pass  # the best point failed only if every member failed; reported below
         self.fail = not res.feasible
@@ -613,3 +443,221 @@ class DESSQPDriver(Driver):
             f"best {'feasible' if res.feasible else 'infeasible'} (violation {res.violation:g})"
         )
         return self.fail
+
+    def _progress_bar(self, resume):
+        """A tqdm bar over the generations when asked for and standard error is a terminal."""
+        if not (self.options["progress"] and sys.stderr.isatty()):
+            return None
+        from tqdm import tqdm
+
+        return tqdm(
+            total=self.options["max_generations"] + 1,
+            initial=0 if resume is None else int(resume.state["engine"]["generation"]) + 1,
+            unit="gen",
+            desc="DE+SQP",
+            file=sys.stderr,
+            dynamic_ncols=True,
+        )
+
+
+class _Evaluator:
+    """The analyses of one :meth:`DESSQPDriver.run`: the callbacks of ``hybrid_minimize``.
+
+    Holds what they share: the phase and generation labelling the analyses, the point analysed
+    last and its outcome (``x``, ``out``: a repeat is not re-run), the model outputs after the
+    last successful analysis (every analysis starts from them), the resumed run's cache, the
+    run file and the communicator.
+
+    Parameters
+    ----------
+    driver : DESSQPDriver
+        The driver (its layout done).
+    model : openmdao.api.Group
+        The problem's model.
+    comm : mpi4py communicator or None
+    resume : Resume or None
+    run_file : Path or None
+        Rank 0's run file for gradients and checkpoints.
+    """
+
+    def __init__(self, driver, model, comm, resume, run_file) -> None:
+        self.driver, self.model, self.comm = driver, model, comm
+        self.rank, self.size = (0, 1) if comm is None else (comm.rank, comm.size)
+        self.resume, self.run_file = resume, run_file
+        self.phase_name, self.gen, self.x, self.out = "DE", 0, None, None
+        self.lo, self.hi = driver._bounds[:, 0], driver._bounds[:, 1]
+        self.good_outputs = model._outputs.asarray(copy=True)
+        self.t_start = time.perf_counter()
+        self.jmap = None
+        self.bar = None
+
+    def analyse(self, x: np.ndarray, need_model: bool = False):
+        """Run the model at ``x`` (recorded); return ``(f, g)`` or raise AnalysisError.
+
+        ``need_model``: the caller needs the model at ``x`` (totals), so a result served
+        from a resumed run's file is not enough.
+        """
+        d, model, resume, rank = self.driver, self.model, self.resume, self.rank
+        x = np.asarray(x, dtype=float)
+        if self.x is not None and np.array_equal(x, self.x):
+            if self.out is None:
+                raise om.AnalysisError("analysis failed at this point")
+            return self.out
+        if resume is not None and not need_model:
+            hit = resume.cache.get(x.tobytes())
+            if hit is not None:
+                resume.reused += 1
+                if hit[0] == "failed":
+                    raise om.AnalysisError(hit[1])
+                return hit[1], hit[2]
+        self.x, self.out = x.copy(), None
+        # The design variables are outputs too (of the auto-IVC): reset first, then set.
+        model._outputs.set_val(self.good_outputs)
+        d._set_x(np.clip(x, self.lo, self.hi))
+        failed, out = None, None
+        coord = f"{self.phase_name}|gen{self.gen}|r{rank}"
+        with RecordingDebugging(coord, d.iter_count, d):
+            try:
+                model.run_solve_nonlinear()
+                out = d._response_values()
+                if math.isnan(out[0]) or np.any(np.isnan(out[1])):
+                    failed = om.AnalysisError("the objective or a constraint is NaN")
+            except om.AnalysisError as exc:
+                failed = exc
+            except BaseException as exc:
+                # Interrupted (Ctrl-C, ...): OpenMDAO still records the case on the way
+                # out; mark it so that a resume analyses this point again.
+                d._case_meta = (False, runfile.evaluation_message(
+                    self.phase_name, self.gen, rank, x,
+                    reason=f"interrupted: {type(exc).__name__}", interrupted=True,
+                ))
+                raise
+            d._case_meta = (failed is None, self._message(x, out, failed))
+        d._case_meta = None
+        d.iter_count += 1
+        if failed is not None:
+            raise failed
+        self.good_outputs = model._outputs.asarray(copy=True)
+        self.out = out
+        return out
+
+    def _message(self, x, out, failed):
+        """The JSON evaluation record of an analysis at ``x``."""
+        if failed is None:
+            return runfile.evaluation_message(
+                self.phase_name, self.gen, self.rank, x, out[0], out[1]
+            )
+        reason = getattr(failed, "reason", None) or str(failed)
+        return runfile.evaluation_message(self.phase_name, self.gen, self.rank, x, reason=reason)
+
+    def objective(self, x):
+        """Driver-scaled objective at ``x``."""
+        return self.analyse(x)[0]
+
+    def constraints(self, x):
+        """Constraints ``g <= 0`` at ``x``."""
+        return self.analyse(x)[1]
+
+    def objective_jac(self, x):
+        """Gradient of the objective w.r.t. the unscaled variables."""
+        return self.totals(x)[0][0]
+
+    def constraints_jac(self, x):
+        """Jacobian of the constraints ``g`` w.r.t. the unscaled variables."""
+        j, m = self.totals(x)
+        return m @ j[1:]
+
+    def outcome(self, x):
+        """``(f, g)`` of ``x``, or None when its analysis fails."""
+        try:
+            f, g = self.analyse(x)
+        except om.AnalysisError:
+            return None
+        return f, np.asarray(g, dtype=float)
+
+    def batch(self, points: np.ndarray) -> list:
+        """Evaluate a generation, its members spread over the ranks; every rank gets all."""
+        comm, rank, size = self.comm, self.rank, self.size
+        if comm is None:
+            return [self.outcome(x) for x in points]
+        mine, error = [], None
+        for i, x in enumerate(points):
+            if i % size == rank and error is None:
+                try:
+                    mine.append((i, self.outcome(x)))
+                except Exception as exc:  # re-raised on every rank, so none waits forever
+                    error = f"rank {rank}, member {i}: {type(exc).__name__}: {exc}"
+                    raised = exc
+        parts = comm.allgather((mine, error))
+        errors = [e for _, e in parts if e is not None]
+        if errors:
+            if error is not None:
+                raise raised
+            raise RuntimeError("analysis error on another rank: " + "; ".join(errors))
+        merged = [None] * len(points)
+        for part, _ in parts:
+            for i, o in part:
+                merged[i] = o
+        return merged
+
+    def collective(self, fn):
+        """Run a local search on rank 0 and give its record to every rank."""
+        comm, root = self.comm, self.rank == 0
+        if comm is None:
+            return fn()
+        result = None
+        if root:
+            try:
+                result = ("ok", fn())
+            except Exception as exc:  # noqa: BLE001 - re-raised on every rank below
+                result = ("error", f"{type(exc).__name__}: {exc}")
+                err = exc
+        result = comm.bcast(result, root=0)
+        if result[0] == "error":
+            if root:
+                raise err
+            raise RuntimeError(f"local search failed on rank 0: {result[1]}")
+        return result[1]
+
+    def totals(self, x: np.ndarray) -> np.ndarray:
+        """Total derivatives of (objective, constraints) w.r.t. the unscaled variables."""
+        d, resume = self.driver, self.resume
+        x = np.asarray(x, dtype=float)
+        if self.jmap is None:
+            self.jmap = d._jacobian_map()
+        hit = None if resume is None else resume.gradients.get(x.tobytes())
+        if hit is not None and (self.x is None or not np.array_equal(x, self.x)):
+            resume.reused += 1
+            return hit, self.jmap
+        self.analyse(x, need_model=True)
+        of = d._objs_list + d._con_list
+        wrt = [name for name, *_ in d._dv_meta]
+        jac = np.atleast_2d(d._compute_totals(of=of, wrt=wrt, return_format="array"))
+        scale = np.concatenate([s for *_, s, _ in d._dv_meta])
+        jac = jac * scale[None, :]
+        if self.run_file is not None:
+            runfile.write_gradient(self.run_file, self.gen, x, jac)
+        return jac, self.jmap
+
+    def phase(self, name: str, generation: int) -> None:
+        """Label the following analyses with the phase and generation."""
+        self.phase_name, self.gen = name, generation
+
+    def checkpoint(self, st: dict) -> None:
+        """Record the complete generation (rank 0's file)."""
+        if self.run_file is not None:
+            runfile.write_checkpoint(
+                self.run_file, st, st["engine"]["history"][-1],
+                time.perf_counter() - self.t_start,
+            )
+
+    def progress(self, stats: dict) -> None:
+        """Advance the progress bar by one generation."""
+        if self.bar is not None:
+            self.bar.update(1)
+            self.bar.set_postfix(
+                evals=stats["n_evaluations"],
+                best=f"{stats['best']:.6g}",
+                feasible=f"{stats['feasible_fraction']:.0%}",
+                refresh=False,
+            )
