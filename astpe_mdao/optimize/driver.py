@@ -363,25 +363,7 @@ class DESSQPDriver(Driver):
         rank, size = (0, 1) if comm is None else (comm.rank, comm.size)
         root = rank == 0
         resume = self.resume
-        settings = {k: opt[k] for k in RUN_SETTINGS} | {
-            "sqp": sqp,
-            "mpi_size": size,
-            "bounds": self._bounds.tolist(),
-            "design_vars": [name for name, *_ in self._dv_meta],
-        }
-        if resume is not None:
-            changed = [
-                k for k in settings if k != "mpi_size" and resume.settings.get(k) != settings[k]
-            ]
-            if changed:
-                raise ValueError(
-                    f"{self.msginfo}: cannot resume: "
-                    + "; ".join(
-                        f"{k} was {resume.settings.get(k)!r}, now {settings[k]!r}" for k in changed
-                    )
-                    + " (resume with the case of the interrupted run)"
-                )
-            self.iter_count = resume.next_iteration
+        settings = self._settings(sqp, size, resume)
         run_file = self._run_file() if root else None
         if run_file is not None:
             runfile.write_settings(run_file, settings)
@@ -443,6 +425,31 @@ class DESSQPDriver(Driver):
             f"best {'feasible' if res.feasible else 'infeasible'} (violation {res.violation:g})"
         )
         return self.fail
+
+    def _settings(self, sqp, size, resume) -> dict:
+        """The settings defining the run; a resumed run must have its interrupted run's ones
+        (ValueError otherwise) and continues its iteration count."""
+        opt = self.options
+        settings = {k: opt[k] for k in RUN_SETTINGS} | {
+            "sqp": sqp,
+            "mpi_size": size,
+            "bounds": self._bounds.tolist(),
+            "design_vars": [name for name, *_ in self._dv_meta],
+        }
+        if resume is not None:
+            changed = [
+                k for k in settings if k != "mpi_size" and resume.settings.get(k) != settings[k]
+            ]
+            if changed:
+                raise ValueError(
+                    f"{self.msginfo}: cannot resume: "
+                    + "; ".join(
+                        f"{k} was {resume.settings.get(k)!r}, now {settings[k]!r}" for k in changed
+                    )
+                    + " (resume with the case of the interrupted run)"
+                )
+            self.iter_count = resume.next_iteration
+        return settings
 
     def _progress_bar(self, resume):
         """A tqdm bar over the generations when asked for and standard error is a terminal."""
