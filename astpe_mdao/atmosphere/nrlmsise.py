@@ -49,7 +49,6 @@ import functools
 
 import numpy as np
 
-from astpe_mdao import csmath
 from astpe_mdao.atmosphere.us76 import (
     GAMMA,
     R_AIR,
@@ -64,6 +63,7 @@ from astpe_mdao.atmosphere.us76 import (
     us76,
 )
 from astpe_mdao.constants import K_BOLTZMANN
+from astpe_mdao.numerics import csmath
 
 MSIS_TOP = 1000.0e3
 """Highest geometric altitude accepted [m] (NRLMSISE-00 is formulated up to the exosphere and

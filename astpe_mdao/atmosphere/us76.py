@@ -27,10 +27,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from astpe_mdao import csmath
 from astpe_mdao.constants import G0, R_AIR
 from astpe_mdao.constants import GAMMA_AIR as GAMMA
 from astpe_mdao.errors import AtmosphereRangeError
+from astpe_mdao.numerics import csmath
 
 # --- Defining constants (USSA76 Table 2 / Section 1.2; reference section 1.1 [V]) -------------
 # g0 = 9.80665 m/s^2, R = R*/M0 = 8314.32 / 28.9644 = 287.053072 J/(kg K) and gamma = 1.4

@@ -46,7 +46,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from astpe_mdao.constants import R_AIR
-from astpe_mdao.csmath import cs_max, cs_min
 from astpe_mdao.errors import (
     AstpeAnalysisError,
     GeometryError,
@@ -54,6 +53,7 @@ from astpe_mdao.errors import (
     ShockDetachedError,
 )
 from astpe_mdao.gasdynamics import area_ratio, isentropic, normal_shock, oblique_shock
+from astpe_mdao.numerics.csmath import cs_max, cs_min
 
 
 class ShockInteractionError(AstpeAnalysisError):

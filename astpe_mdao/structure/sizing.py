@@ -27,8 +27,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from astpe_mdao.constants import G0
-from astpe_mdao.csmath import cs_abs, cs_max, real, result_dtype
 from astpe_mdao.errors import SizingError
+from astpe_mdao.numerics.csmath import cs_abs, cs_max, real, result_dtype
 
 from . import _checks
 from .loads import Envelope, MassDistribution, beam_loads, envelope, mass_distribution

@@ -87,7 +87,7 @@ import numpy as np
 from numba import njit
 
 from astpe_mdao.constants import SIGMA_SB as SIGMA
-from astpe_mdao.csmath import is_complex, real
+from astpe_mdao.numerics.csmath import is_complex, real
 
 _THETA = {"backward_euler": 1.0, "crank_nicolson": 0.5}
 
