@@ -9,7 +9,7 @@ from astpe_mdao.case import load_case, loads_case
 from astpe_mdao.problem import build_problem
 from astpe_mdao.studies.sem import control_sweep, trim_check
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 TEXT = (ROOT / "cases" / "sem_baseline.toml").read_text()
 
 

@@ -13,7 +13,7 @@ from astpe_mdao.case import CaseError, load_case, loads_case
 from astpe_mdao.propulsion.combustor import FuelPort, Pilot
 from astpe_mdao.studies.combustor import combustor_spec
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 JETA = (ROOT / "cases" / "combustor_jeta.toml").read_text()
 MULTI_PATH = ROOT / "cases" / "combustor_multiport.toml"
 MULTI = MULTI_PATH.read_text()
