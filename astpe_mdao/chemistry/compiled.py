@@ -26,6 +26,16 @@ from astpe_mdao.chemistry.mechanism import GAS_CONSTANT, P_STANDARD
 _LN10 = float(np.log(10.0))
 _SMALL = 1e-300
 
+# numba options of the kernels here and in astpe_mdao.propulsion.combustor_kernels. A fresh
+# install compiles them on first use (float64 and, for a complex-step derivative, complex128),
+# which is most of a first run's time, so nothing is compiled that is never called: no C
+# callback wrapper (``no_cfunc_wrapper``; nothing takes a kernel's C address), and for the
+# helpers only other kernels call (``JIT_INTERNAL``) no Python-call wrapper either
+# (``no_cpython_wrapper``; a Python call of such a helper raises). Both are options of numba's
+# ``jit`` (numba/core/options.py, numba 0.68, the pinned version).
+JIT = dict(cache=True, error_model="numpy", no_cfunc_wrapper=True)
+JIT_INTERNAL = dict(JIT, no_cpython_wrapper=True)
+
 
 def kernel_data(mech):
     """The arrays the kernels take, in their order (cached on the mechanism).
@@ -51,7 +61,7 @@ def kernel_data(mech):
     return d
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**JIT)
 def thermo(T, low, high, t_mid, cp_R, h_RT, s_R):
     """NASA-7 cp/R, h/(RT) and s/R of every species at ``T`` (into the output arrays).
 
@@ -71,7 +81,7 @@ def thermo(T, low, high, t_mid, cp_R, h_RT, s_R):
                   + a[6])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**JIT_INTERNAL)
 def _regpow(C, f, c_min):
     """``C^f`` (0 < f < 1) and its derivative, with the C^2 cubic below ``c_min`` (kinetics
     module docstring)."""
@@ -87,7 +97,7 @@ def _regpow(C, f, c_min):
             (scale / c_min) * (c1 + x * (2.0 * c2 + x * (3.0 * c3))))
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**JIT_INTERNAL)
 def _power(C, a, c_min):
     """``C^a`` for an order ``a >= 0`` and its derivative: integer part by multiplication,
     fractional part regularised."""
@@ -108,7 +118,7 @@ def _power(C, a, c_min):
     return pn * v, dn * v + pn * dv
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**JIT_INTERNAL)
 def _product(C, orders, c_min, dprod, want, idx, val, der):
     """prod_k C_k^orders_k and (``want``) its gradient into ``dprod`` (no division by C: the
     partial for species j is the product of the other factors times d(C_j^a_j)/dC_j).
@@ -138,7 +148,7 @@ def _product(C, orders, c_min, dprod, want, idx, val, der):
     return P
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**JIT_INTERNAL)
 def _falloff(T, kind, kinf, k0, CM, dlninf, dln0, troe, is_troe):
     """phi = k / kinf, d ln phi / dT (at constant [M]) and d phi / d[M] (kinetics._falloff)."""
     Pr = k0 * CM / kinf
@@ -189,7 +199,7 @@ def _falloff(T, kind, kinf, k0, CM, dlninf, dln0, troe, is_troe):
     return phi, dlnphi, dphi
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**JIT)
 def rates(T, C, low, high, t_mid, nu_r, nu_p, o_f, o_r, rev, kind, A, b, Ea_R, A0, b0, Ea0_R,
           eff, troe, is_troe, c_min, want_jac, omega, domega_dT, domega_dC):
     """Net production rates (into ``omega`` (K,)) and, if ``want_jac``, their derivatives

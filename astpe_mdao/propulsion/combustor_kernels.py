@@ -30,12 +30,20 @@ Per-call arguments, besides the state ``y = (rho, u, T, Y_1..Y_K)``:
 import numpy as np
 from numba import njit
 
-from astpe_mdao.chemistry.compiled import rates, thermo
+from astpe_mdao.chemistry.compiled import JIT, JIT_INTERNAL, rates, thermo
 from astpe_mdao.chemistry.mechanism import GAS_CONSTANT as R_U
 from astpe_mdao.propulsion.mixing import ROGERS
 
+# Compile cost (a fresh install compiles these kernels on first use, see JIT): numba compiles
+# every called kernel into an LLVM module of its own and links, re-optimises and re-emits the
+# callees' code in each caller's module, so every layer of calls repeats the LLVM work of all
+# below it. The thin layers between the entry points (segment_rhs, segment_jacobian_dfdt,
+# rosenbrock_attempt, frozen_mach) and the kernels doing the work (rates, flow_rhs,
+# flow_jacobian) are therefore inlined by numba itself (inline="always": no module of their
+# own; the arithmetic is unchanged).
 
-@njit(cache=True, error_model="numpy")
+
+@njit(**JIT_INTERNAL, inline="always")
 def _production(T, rho, Y, Wk, kd, c_min, frozen, want_jac):
     """S_k = omega_k W_k [kg/(m^3 s)] and, with ``want_jac``, dS/dT, dS/drho, dS/dY (without
     it, those three are placeholders of size 1)."""
@@ -72,7 +80,7 @@ def _production(T, rho, Y, Wk, kd, c_min, frozen, want_jac):
     return S, dST, dSr, dSY
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**JIT_INTERNAL)
 def flow_rhs(y, A, dA, P, radd, uadd, h0add, Yadd, cf, Tw, Prw, heat, S, low, high, t_mid,
              Wk, out):
     """d/dx of the state with the chemical source ``S`` (K,) given (into ``out``)."""
@@ -131,7 +139,7 @@ def flow_rhs(y, A, dA, P, radd, uadd, h0add, Yadd, cf, Tw, Prw, heat, S, low, hi
     out[0] = rho * (m_add / mdot - du / u - dA / A)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**JIT_INTERNAL)
 def flow_jacobian(y, A, dA, P, radd, uadd, h0add, Yadd, cf, Tw, Prw, heat, S, low, high, t_mid,
                   Wk, J, A_x, P_x, radd_x, fx):
     """d(:func:`flow_rhs`)/dy with the source ``S`` held fixed, in closed form (into ``J``), and
@@ -304,18 +312,22 @@ def flow_jacobian(y, A, dA, P, radd, uadd, h0add, Yadd, cf, Tw, Prw, heat, S, lo
     fx[2] = g_dT[n0]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**JIT, inline="always")
 def rhs(y, A, dA, P, radd, uadd, h0add, Yadd, cf, Tw, Prw, heat, frozen, kd, Wk, c_min):
     """d/dx of the state (the numpy :func:`~astpe_mdao.propulsion.combustor.rhs`)."""
     K = Wk.shape[0]
-    S, _, _, _ = _production(y[2], y[0], y[3:], Wk, kd, c_min, frozen, False)
+    # bool(False), not False: numba types a literal argument as its value and would compile
+    # the kinetics (rates and its helpers) once per flag value; a runtime bool gives one
+    # compilation for the RHS and the Jacobian (the Jacobian's loops are skipped at run time).
+    no_jac = bool(False)  # noqa: UP018
+    S, _, _, _ = _production(y[2], y[0], y[3:], Wk, kd, c_min, frozen, no_jac)
     out = np.empty(K + 3, dtype=y.dtype)
     flow_rhs(y, A, dA, P, radd, uadd, h0add, Yadd, cf, Tw, Prw, heat, S, kd[0], kd[1], kd[2],
              Wk, out)
     return out
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**JIT)
 def jacobian(y, A, dA, P, radd, uadd, h0add, Yadd, cf, Tw, Prw, heat, frozen, kd, Wk, c_min,
              complex_run):
     """d(rhs)/dy (the numpy :func:`~astpe_mdao.propulsion.combustor.combustor_jacobian`).
@@ -330,7 +342,7 @@ def jacobian(y, A, dA, P, radd, uadd, h0add, Yadd, cf, Tw, Prw, heat, frozen, kd
                        c_min, 0.0 * A, 0.0 * P, np.zeros_like(radd), np.empty(n, dtype=y.dtype))
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**JIT_INTERNAL, inline="always")
 def _jacobian_x(y, A, dA, P, radd, uadd, h0add, Yadd, cf, Tw, Prw, heat, frozen, kd, Wk, c_min,
                 A_x, P_x, radd_x, fx):
     """:func:`jacobian`, and the partial derivative of the RHS in x into ``fx`` (A, P and the
@@ -338,7 +350,8 @@ def _jacobian_x(y, A, dA, P, radd, uadd, h0add, Yadd, cf, Tw, Prw, heat, frozen,
     n = y.shape[0]
     K = n - 3
     rho, u, T = y[0], y[1], y[2]
-    S, dST, dSr, dSY = _production(T, rho, y[3:], Wk, kd, c_min, frozen, True)
+    jac = bool(True)  # noqa: UP018 (not a literal: see rhs)
+    S, dST, dSr, dSY = _production(T, rho, y[3:], Wk, kd, c_min, frozen, jac)
     J = np.empty((n, n), dtype=y.dtype)
     low, high, t_mid = kd[0], kd[1], kd[2]
     flow_jacobian(y, A, dA, P, radd, uadd, h0add, Yadd, cf, Tw, Prw, heat, S, low, high,
@@ -389,7 +402,7 @@ def _jacobian_x(y, A, dA, P, radd, uadd, h0add, Yadd, cf, Tw, Prw, heat, frozen,
     return J
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**JIT)
 def frozen_mach(y, low, high, t_mid, Wk):
     """Frozen Mach number u / sqrt(gamma_f R T) of the state (real part, for the choke event)."""
     K = Wk.shape[0]
@@ -422,7 +435,7 @@ def frozen_mach(y, low, high, t_mid, Wk):
 _RA, _RB, _RC, _RD, _RF = (ROGERS[k] for k in "abcdf")
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**JIT_INTERNAL)
 def profile_slope(code, c, s):
     """d eta/ds of a mixing-profile piece (codes of astpe_mdao.propulsion.mixing.Profile)."""
     if code == 0:
@@ -435,7 +448,7 @@ def profile_slope(code, c, s):
     return (1.0 - c) + c * 0.176 / s
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**JIT_INTERNAL)
 def profile_slope_ds(code, c, s):
     """d^2 eta/ds^2 of a mixing-profile piece (the derivative of :func:`profile_slope`)."""
     if code == 0 or code == 1:
@@ -449,7 +462,7 @@ def profile_slope_ds(code, c, s):
     return -c * 0.176 / (s * s)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**JIT_INTERNAL, inline="always")
 def _segment_args(sg, segf, addp, addc):
     x = segf[0] + segf[1] * sg
     h = segf[3] + segf[4] * (x - segf[5])
@@ -465,7 +478,7 @@ def _segment_args(sg, segf, addp, addc):
     return A, dA, P, radd
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**JIT)
 def segment_rhs(sg, y, segf, addp, addc, Yadd, heat, frozen, kd, Wk, c_min):
     """d y / d sigma on the segment (span times the RHS)."""
     A, dA, P, radd = _segment_args(sg, segf, addp, addc)
@@ -476,7 +489,7 @@ def segment_rhs(sg, y, segf, addp, addc, Yadd, heat, frozen, kd, Wk, c_min):
     return f
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**JIT)
 def segment_jacobian(sg, y, segf, addp, addc, Yadd, heat, frozen, kd, Wk, c_min, complex_run):
     """d(d y / d sigma)/dy on the segment."""
     ft = np.empty(y.shape[0], dtype=y.dtype)
@@ -484,7 +497,7 @@ def segment_jacobian(sg, y, segf, addp, addc, Yadd, heat, frozen, kd, Wk, c_min,
                                  ft)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**JIT)
 def segment_jacobian_dfdt(sg, y, segf, addp, addc, Yadd, heat, frozen, kd, Wk, c_min, ft):
     """d(d y / d sigma)/dy on the segment, returned, and d(d y / d sigma)/d sigma at fixed y
     into ``ft`` (the Rosenbrock method's f_t, exact: see :func:`flow_jacobian`)."""
@@ -508,7 +521,7 @@ def segment_jacobian_dfdt(sg, y, segf, addp, addc, Yadd, heat, frozen, kd, Wk, c
     return J
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**JIT_INTERNAL)
 def _lu(G, piv):
     """In-place LU with partial pivoting, the pivot chosen on |Re| (so that a complex-step run
     pivots as the real run). Returns False if a pivot's real part is zero."""
@@ -538,7 +551,7 @@ def _lu(G, piv):
     return True
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**JIT_INTERNAL)
 def _lusolve(G, piv, b):
     n = G.shape[0]
     for k in range(n):
@@ -559,7 +572,7 @@ def _lusolve(G, piv, b):
         b[i] = acc / G[i, i]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**JIT)
 def rosenbrock_attempt(t, h, y, f0, J, ft, use_ft, ta, tc, alpha, gam_i, gamma, m, e, rtol,
                        atol, segf, addp, addc, Yadd, heat, frozen, kd, Wk, c_min, K, y_new,
                        f_new):

@@ -254,7 +254,10 @@ class SlabResult:
 # ------------------------------------------------------------------------------------------------
 # kernels
 # ------------------------------------------------------------------------------------------------
-@njit(cache=True)
+# No C callback wrappers, and no Python-call wrappers for the table helpers only the marches
+# call: nothing is compiled on first use that is never called (cold start; the same options as
+# astpe_mdao.chemistry.compiled.JIT, whose comment explains them).
+@njit(cache=True, no_cfunc_wrapper=True)
 def _thomas(a, b, c, d):
     """Batched Thomas algorithm: ``a_i x_{i-1} + b_i x_i + c_i x_{i+1} = d_i`` per row.
 
@@ -278,7 +281,7 @@ def _thomas(a, b, c, d):
     return x
 
 
-@njit(cache=True)
+@njit(cache=True, no_cfunc_wrapper=True)
 def _march_const(C, G, q, eps, hb, tinf, T0, t, theta, sel, tol, maxit, sig):
     """Whole march for constant properties (module docstring, "Engines").
 
@@ -365,7 +368,7 @@ def _march_const(C, G, q, eps, hb, tinf, T0, t, theta, sel, tol, maxit, sig):
     return hist, energy, Tf, its, failed
 
 
-@njit(cache=True)
+@njit(cache=True, no_cfunc_wrapper=True, no_cpython_wrapper=True)
 def _tab_eval(xp, v, s, n, x):
     """Table value at scalar ``x`` (module docstring, "Tables"); segment chosen on ``Re x``."""
     r = x.real
@@ -384,7 +387,7 @@ def _tab_eval(xp, v, s, n, x):
     return v[lo] + (x - xp[lo]) * s[lo]
 
 
-@njit(cache=True)
+@njit(cache=True, no_cfunc_wrapper=True, no_cpython_wrapper=True)
 def _tab_props(T, Tth, p, ls, le, dx, tT, tv, ts, tn, msink, cl, hc, C, G):
     """Fill the capacities ``C (N,)`` at ``Tth`` and the conductances ``G (N-1,)`` at ``T``.
 
@@ -416,7 +419,7 @@ def _tab_props(T, Tth, p, ls, le, dx, tT, tv, ts, tn, msink, cl, hc, C, G):
     C[N - 1] += msink[p]
 
 
-@njit(cache=True)
+@njit(cache=True, no_cfunc_wrapper=True)
 def _march_table(ls, le, dx, tT, tv, ts, tn, cl, hc, msink, q, eps, hb, tinf, T0, t, theta,
                  sel, tol, maxit, sig):
     """Whole march for tabulated (and constant) properties (module docstring, "Engines").
