@@ -384,9 +384,8 @@ class CombustorStudy(Study):
     def unavailable_inputs(self, data):
         return unavailable_inputs(data)
 
-    def combustor_spec(self, vehicle):
-        """The :class:`CombustorSpec` of a validated ``vehicle`` dict (for the plots)."""
-        return combustor_spec(vehicle)
+    #: The case -> physics translation, for the plots (``case.definition.combustor_spec``).
+    combustor_spec = staticmethod(combustor_spec)
 
     def build_group(self, case, hybrid=False):
         return CombustorGroup(case=case)

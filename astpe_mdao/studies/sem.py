@@ -324,9 +324,8 @@ class SEMStudy(Study):
                          f"must lie inside the {length:g} m combustor")
         check_airframe(ld, data)
 
-    def sem_params(self, vehicle):
-        """:class:`~astpe_mdao.vehicle.geometry.SEMParams` of a validated ``vehicle`` dict."""
-        return sem_params(vehicle)
+    #: The case -> physics translation, for the plots (``case.definition.sem_params``).
+    sem_params = staticmethod(sem_params)
 
     def build_group(self, case, hybrid=False):
         return SEMGroup(case=case, hybrid=hybrid)

@@ -221,9 +221,8 @@ class SEMAeroStudy(Study):
     def check(self, ld, data):
         check_airframe(ld, data)
 
-    def sem_params(self, vehicle):
-        """:class:`~astpe_mdao.vehicle.geometry.SEMParams` of a validated ``vehicle`` dict."""
-        return sem_params(vehicle)
+    #: The case -> physics translation, for the plots (``case.definition.sem_params``).
+    sem_params = staticmethod(sem_params)
 
     def build_group(self, case, hybrid=False):
         return SEMAeroGroup(case=case)
